@@ -1,0 +1,83 @@
+//! The course as a driver previews it.
+//!
+//! A course implements [`PathPreview`]; drivers use it to find where they are (station, offset,
+//! heading error) and what comes next (curvature and grade ahead). Stations are arc length along
+//! the centreline in metres from the start; on a closed loop they wrap modulo the length.
+
+/// One point of the centreline.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PathPoint {
+    /// Station (arc length from the start), m.
+    pub station_m: f64,
+    /// East, m.
+    pub x_m: f64,
+    /// North, m.
+    pub y_m: f64,
+    /// Elevation, m.
+    pub z_m: f64,
+    /// Tangent heading, rad, counter-clockwise from east.
+    pub heading_rad: f64,
+    /// Signed curvature, 1/m (positive: the path turns left).
+    pub curvature_per_m: f64,
+    /// Grade as rise over run (0.01 = 1 %), positive uphill in the driving direction.
+    pub grade: f64,
+}
+
+/// Where a pose lies relative to the path.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Projection {
+    /// Station of the closest centreline point, m.
+    pub station_m: f64,
+    /// Signed lateral offset of the pose from the centreline, m (positive: left of the path).
+    pub lateral_m: f64,
+    /// Pose heading minus path heading, rad, wrapped to (-pi, pi].
+    pub heading_error_rad: f64,
+    /// The centreline point at `station_m`.
+    pub point: PathPoint,
+}
+
+/// Read access to a course centreline for drivers.
+pub trait PathPreview: Sync {
+    /// Total length of the centreline, m.
+    fn length_m(&self) -> f64;
+
+    /// True for a closed loop (stations wrap), false for a start-to-finish course.
+    fn is_closed(&self) -> bool;
+
+    /// The centreline point at `station_m` (wrapped on a loop, clamped to the ends otherwise),
+    /// interpolated between the stored samples.
+    fn point_at(&self, station_m: f64) -> PathPoint;
+
+    /// Projects a pose onto the centreline. `hint_station_m` is the station found last time;
+    /// with it the search is local and costs constant time, without it the whole path is searched.
+    fn project(&self, x_m: f64, y_m: f64, heading_rad: f64, hint_station_m: Option<f64>)
+        -> Projection;
+}
+
+/// Wraps an angle to (-pi, pi].
+pub fn wrap_angle(a: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let mut w = a % two_pi;
+    if w <= -std::f64::consts::PI {
+        w += two_pi;
+    } else if w > std::f64::consts::PI {
+        w -= two_pi;
+    }
+    w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap_angle;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn wrap_angle_lands_in_half_open_interval() {
+        for k in -5..=5 {
+            let a = 0.3 + k as f64 * 2.0 * PI;
+            assert!((wrap_angle(a) - 0.3).abs() < 1e-12);
+        }
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(PI) - PI).abs() < 1e-12);
+    }
+}

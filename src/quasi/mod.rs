@@ -1,0 +1,1 @@
+//! quasi (being built; see the issue tracker)

@@ -1,0 +1,1 @@
+//! record (being built; see the issue tracker)

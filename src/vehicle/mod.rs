@@ -1,0 +1,3 @@
+//! The plant, one file per subsystem.
+
+pub mod transmission;
