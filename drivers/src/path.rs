@@ -50,8 +50,13 @@ pub trait PathPreview: Sync {
 
     /// Projects a pose onto the centreline. `hint_station_m` is the station found last time;
     /// with it the search is local and costs constant time, without it the whole path is searched.
-    fn project(&self, x_m: f64, y_m: f64, heading_rad: f64, hint_station_m: Option<f64>)
-        -> Projection;
+    fn project(
+        &self,
+        x_m: f64,
+        y_m: f64,
+        heading_rad: f64,
+        hint_station_m: Option<f64>,
+    ) -> Projection;
 }
 
 /// Wraps an angle to (-pi, pi].

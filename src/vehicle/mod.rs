@@ -1,3 +1,43 @@
 //! The plant, one file per subsystem.
 
 pub mod transmission;
+
+use serde::Deserialize;
+
+use crate::validate::{parse_toml, Checker, SpecError};
+use transmission::spec::TransmissionSpec;
+use transmission::Transmission;
+
+/// The default vehicle file (M2A2 Bradley), embedded so a bare `tracksim` run works anywhere.
+pub const BRADLEY_M2A2_TOML: &str = include_str!("../../vehicles/bradley-m2a2.toml");
+/// Name used in errors for the embedded default vehicle.
+pub const BRADLEY_M2A2_NAME: &str = "<embedded vehicles/bradley-m2a2.toml>";
+
+/// `[running_gear]`: sprocket and track geometry.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunningGearSpec {
+    /// Sprocket pitch radius, m.
+    pub sprocket_radius_m: f64,
+}
+
+/// The parts of a vehicle file the transmission needs; other tables are ignored here.
+#[derive(Debug, Clone, Deserialize)]
+pub struct TransmissionFile {
+    /// `[running_gear]`.
+    pub running_gear: RunningGearSpec,
+    /// `[transmission]`.
+    pub transmission: TransmissionSpec,
+}
+
+impl TransmissionFile {
+    /// Parses and builds the transmission of a vehicle file.
+    pub fn load(file: &str, text: &str) -> Result<(Self, Transmission), SpecError> {
+        let f: TransmissionFile = parse_toml(file, text)?;
+        Checker::new(file)
+            .sub("running_gear")
+            .positive("sprocket_radius_m", f.running_gear.sprocket_radius_m)?;
+        let t = Transmission::from_spec(&f.transmission, file)?;
+        Ok((f, t))
+    }
+}

@@ -1,0 +1,201 @@
+//! Per-component losses, estimated from the lossless power flow (the method of McGough's 2012
+//! paper as its abstract describes it: solve the ideal flow, then charge each component's loss
+//! from its own speed and torque). The total is drawn from the input shaft, so
+//! `P_in = P_out + P_loss` holds by construction and every term is `>= 0`: losses never create
+//! power.
+//!
+//! | component | loss power |
+//! |---|---|
+//! | planetary set | `(1 - eta_mesh) |T_s (w_s - w_c)|` (rolling power seen from the carrier; basic-ratio method, e.g. Mueller, *Epicyclic Drive Trains*) |
+//! | gear train | `(1 - eta) |T_to w_to|` |
+//! | HSU leakage (pump and motor) | `k_leak dp^2`, `k_leak = f_leak Q_rated / dp_rated` (laminar leakage) |
+//! | HSU torque loss | `f_T |lambda| (|w_p| + |w_m|)` (friction proportional to pressure, both shafts) |
+//! | HSU drag | `T_drag (w_p^2 + w_m^2) / w_rated` (viscous, proportional to speed) |
+//! | spin, churning, charge pump | `P_spin (w_e / w_spin)^2` |
+//! | final drives | `(1 - eta_fd) |T_o w_o|` each |
+
+use std::f64::consts::PI;
+
+use super::network::GearNetwork;
+use super::range_map::{RangeMap, PORTS};
+use super::spec::{HsuSpec, LossSpec};
+use super::torque::reaction;
+use crate::units::rpm_to_radps;
+
+/// One HSU's constants, in SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HsuModel {
+    /// Motor displacement, m^3/rad.
+    pub displacement_m3_per_rad: f64,
+    /// Largest stroke magnitude.
+    pub max_stroke: f64,
+    /// Largest working pressure, Pa.
+    pub max_pressure_pa: f64,
+    /// Laminar leakage coefficient, m^3/(s·Pa).
+    pub leak_m3_per_s_pa: f64,
+    /// Pressure-proportional torque loss fraction at each shaft.
+    pub torque_loss_fraction: f64,
+    /// Viscous drag coefficient at each shaft, N·m per rad/s.
+    pub drag_nm_per_radps: f64,
+}
+
+impl HsuModel {
+    /// Converts the spec's engineering units to SI coefficients.
+    pub fn from_spec(h: &HsuSpec) -> Self {
+        let d = h.displacement_cc * 1e-6 / (2.0 * PI);
+        let w_rated = rpm_to_radps(h.rated_speed_rpm);
+        let dp_rated = h.rated_pressure_bar * 1e5;
+        let q_rated = d * w_rated;
+        Self {
+            displacement_m3_per_rad: d,
+            max_stroke: h.max_stroke,
+            max_pressure_pa: h.max_pressure_bar * 1e5,
+            leak_m3_per_s_pa: h.leakage_fraction_at_rated * q_rated / dp_rated,
+            torque_loss_fraction: h.torque_loss_fraction,
+            drag_nm_per_radps: h.drag_torque_at_rated_nm / w_rated,
+        }
+    }
+
+    /// Working pressure for motor torque `lambda`, Pa (signed).
+    #[inline]
+    pub fn pressure_pa(&self, motor_nm: f64) -> f64 {
+        motor_nm / self.displacement_m3_per_rad
+    }
+
+    /// Loss power of the unit at motor torque `lambda` and shaft speeds, W.
+    #[inline]
+    pub fn loss_w(&self, motor_nm: f64, w_pump: f64, w_motor: f64) -> f64 {
+        let dp = self.pressure_pa(motor_nm);
+        self.leak_m3_per_s_pa * dp * dp
+            + self.torque_loss_fraction * motor_nm.abs() * (w_pump.abs() + w_motor.abs())
+            + self.drag_nm_per_radps * (w_pump * w_pump + w_motor * w_motor)
+    }
+}
+
+/// Where the transmission's loss went, W.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LossBreakdown {
+    /// Planetary mesh losses.
+    pub planetary_w: f64,
+    /// Fixed gear train losses.
+    pub gears_w: f64,
+    /// HSU losses, left and right.
+    pub hsu_w: [f64; 2],
+    /// Spin, churning and charge-pump loss.
+    pub spin_w: f64,
+    /// Final drive losses, left and right.
+    pub final_drive_w: [f64; 2],
+}
+
+impl LossBreakdown {
+    /// Total loss power, W.
+    #[inline]
+    pub fn total_w(&self) -> f64 {
+        self.planetary_w
+            + self.gears_w
+            + self.hsu_w[0]
+            + self.hsu_w[1]
+            + self.spin_w
+            + self.final_drive_w[0]
+            + self.final_drive_w[1]
+    }
+}
+
+/// One loss-carrying element of a range: its reaction row, the speed rows of the two nodes whose
+/// speed difference it meshes at, and `1 - eta`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct MeshRow {
+    reaction: [f64; PORTS],
+    speed_a: [f64; 3],
+    speed_b: [f64; 3],
+    loss_fraction: f64,
+}
+
+/// The precomputed loss rows of one range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RangeLosses {
+    planetary: Vec<MeshRow>,
+    gears: Vec<MeshRow>,
+}
+
+impl RangeLosses {
+    /// Extracts the rows of planetary sets and gear trains of a solved range. The network's
+    /// permanent equations list the planetaries first, then the gear trains.
+    pub fn new(net: &GearNetwork, map: &RangeMap) -> Self {
+        let np = net.planetaries.len();
+        let planetary = net
+            .planetaries
+            .iter()
+            .enumerate()
+            .map(|(i, p)| MeshRow {
+                reaction: map.reaction[i],
+                speed_a: map.speed[p.sun],
+                speed_b: map.speed[p.carrier],
+                loss_fraction: 1.0 - p.mesh_efficiency,
+            })
+            .collect();
+        let zero = [0.0; 3];
+        let gears = net
+            .gears
+            .iter()
+            .enumerate()
+            .map(|(j, g)| MeshRow {
+                reaction: map.reaction[np + j],
+                speed_a: map.speed[g.to],
+                speed_b: zero,
+                loss_fraction: 1.0 - g.efficiency,
+            })
+            .collect();
+        Self { planetary, gears }
+    }
+
+    /// Planetary and gear-train loss power for port torques `t` and coordinates `u`.
+    #[inline]
+    pub fn mesh_losses_w(&self, t: &[f64; PORTS], u: [f64; 3]) -> (f64, f64) {
+        let sum = |rows: &[MeshRow]| -> f64 {
+            rows.iter()
+                .map(|r| {
+                    let lam = reaction(&r.reaction, t);
+                    let wa = dot3(&r.speed_a, u);
+                    let wb = dot3(&r.speed_b, u);
+                    r.loss_fraction * (lam * (wa - wb)).abs()
+                })
+                .sum()
+        };
+        (sum(&self.planetary), sum(&self.gears))
+    }
+}
+
+/// Spin loss and final-drive constants, in SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedLosses {
+    /// Spin loss at the rated speed, W.
+    pub spin_w: f64,
+    /// Rated speed for the spin loss, rad/s.
+    pub spin_speed_radps: f64,
+    /// Final drive efficiency.
+    pub final_drive_efficiency: f64,
+}
+
+impl FixedLosses {
+    /// From the spec.
+    pub fn from_spec(l: &LossSpec) -> Self {
+        Self {
+            spin_w: l.spin_loss_at_rated_kw * 1e3,
+            spin_speed_radps: rpm_to_radps(l.spin_rated_speed_rpm),
+            final_drive_efficiency: l.final_drive_efficiency,
+        }
+    }
+
+    /// Spin loss at input speed `w_e`, W.
+    #[inline]
+    pub fn spin_loss_w(&self, w_e: f64) -> f64 {
+        let r = w_e / self.spin_speed_radps;
+        self.spin_w * r * r
+    }
+}
+
+#[inline]
+fn dot3(a: &[f64; 3], u: [f64; 3]) -> f64 {
+    a[0] * u[0] + a[1] * u[1] + a[2] * u[2]
+}
