@@ -1,1 +1,99 @@
-//! cli (being built; see the issue tracker)
+//! The `tracksim` command line: clap commands, human tables and `--json` output.
+//!
+//! Every command prints a table for people and, with `--json`, one JSON object for scripts.
+//! Errors go to stderr with the file, key or line they concern and exit with status 1.
+
+mod transmission;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use crate::vehicle::{BRADLEY_M2A2_NAME, BRADLEY_M2A2_TOML};
+
+/// tracksim: fuel use of a tracked vehicle on a real course, steering included.
+///
+/// Units: speeds in km/h, engine speed in rpm, power in kW, fuel in L and L/100 km at the
+/// command line; SI inside. Parameters come from the vehicle file (default: the embedded M2A2
+/// Bradley, vehicles/bradley-m2a2.toml), each value with its source.
+#[derive(Debug, Parser)]
+#[command(name = "tracksim", version, about, long_about = None)]
+pub struct Cli {
+    /// Vehicle file (TOML). Default: the embedded M2A2 Bradley.
+    #[arg(long, global = true, value_name = "FILE")]
+    pub vehicle: Option<PathBuf>,
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The transmission's range table and self-checks: engaged elements, stroke sweep, vehicle
+    /// speed at each range's start and end (km/h) at rated engine speed, efficiency, shift
+    /// continuity and lossless power balance.
+    Transmission(transmission::TransmissionArgs),
+}
+
+/// Parses the command line, runs the command and maps errors to exit status 1.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("tracksim: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    let vehicle = VehicleSource::from_arg(cli.vehicle.as_deref())?;
+    match cli.command {
+        Some(Command::Transmission(args)) => transmission::run(&vehicle, &args),
+        None => {
+            // The main job (dynamic-versus-quasi comparison) arrives with the quasi-dynamic
+            // issue; until then the bare command shows the transmission table.
+            transmission::run(&vehicle, &transmission::TransmissionArgs::default())
+        }
+    }
+}
+
+/// A vehicle file's name (for errors) and text.
+#[derive(Debug, Clone)]
+pub struct VehicleSource {
+    /// File name used in errors.
+    pub name: String,
+    /// TOML text.
+    pub text: String,
+}
+
+impl VehicleSource {
+    /// The embedded default or the named file.
+    pub fn from_arg(path: Option<&std::path::Path>) -> anyhow::Result<Self> {
+        match path {
+            None => Ok(Self {
+                name: BRADLEY_M2A2_NAME.to_string(),
+                text: BRADLEY_M2A2_TOML.to_string(),
+            }),
+            Some(p) => {
+                let text = std::fs::read_to_string(p).map_err(|e| {
+                    anyhow::anyhow!("{}: cannot read vehicle file: {e}", p.display())
+                })?;
+                Ok(Self {
+                    name: p.display().to_string(),
+                    text,
+                })
+            }
+        }
+    }
+}
+
+/// Prints `value` as pretty JSON on stdout.
+pub fn print_json<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
+    println!("{}", serde_json::to_string_pretty(value)?);
+    Ok(())
+}

@@ -246,3 +246,114 @@ impl RangeSchedule {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::{TransmissionFile, BRADLEY_M2A2_NAME, BRADLEY_M2A2_TOML};
+
+    fn schedule() -> RangeSchedule {
+        let (_, t) = TransmissionFile::load(BRADLEY_M2A2_NAME, BRADLEY_M2A2_TOML).unwrap();
+        RangeSchedule::new(&t)
+    }
+
+    #[test]
+    fn ratio_coordinate_is_continuous_across_ranges() {
+        let s = schedule();
+        for w in s.forward.windows(2) {
+            assert!((w[0].g_end() - w[1].g_start()).abs() < 1e-14);
+        }
+        assert!(s.forward[0].g_start().abs() < 1e-15);
+        for rr in &s.forward {
+            assert!(rr.g_end() > rr.g_start(), "speed rises toward stroke_end");
+            let g = 0.3 * rr.g_start() + 0.7 * rr.g_end();
+            let e = rr.stroke_for(g);
+            assert!((rr.g(e) - g).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn a_demand_dithering_around_a_shift_point_does_not_chatter() {
+        let s = schedule();
+        let sync = s.sync_ratio(0);
+        let mut slot = RangeSlot::Forward(0);
+        let mut shifts = 0;
+        for k in 0..1000 {
+            // +-1 % around the 1-2 synchronous ratio, inside the 2 % hysteresis band
+            let g = sync * (1.0 + 0.01 * (k as f64 * 0.37).sin());
+            let next = s.select(slot, g);
+            if next != slot {
+                shifts += 1;
+            }
+            slot = next;
+        }
+        assert_eq!(shifts, 0);
+        // Past the band it upshifts, and only back down past the band on the other side.
+        slot = s.select(slot, sync * 1.03);
+        assert_eq!(slot, RangeSlot::Forward(1));
+        assert_eq!(s.select(slot, sync * 0.99), RangeSlot::Forward(1));
+        assert_eq!(s.select(slot, sync * 0.97), RangeSlot::Forward(0));
+    }
+
+    #[test]
+    fn reverse_is_entered_through_zero_ratio() {
+        let s = schedule();
+        assert_eq!(
+            s.select(RangeSlot::Forward(0), -0.001),
+            RangeSlot::Reverse(0)
+        );
+        assert_eq!(
+            s.select(RangeSlot::Reverse(0), 0.001),
+            RangeSlot::Forward(0)
+        );
+        assert_eq!(
+            s.select(RangeSlot::Forward(1), -0.001),
+            RangeSlot::Forward(0)
+        );
+    }
+
+    #[test]
+    fn steering_at_a_high_speed_end_costs_speed_not_steering() {
+        let s = schedule();
+        // range 2 heading for its high-speed end (e = -1), asking for d = 0.5
+        let c = s.allocate(RangeSlot::Forward(1), -0.95, 0.5);
+        assert_eq!(c.limit, StrokeLimit::SpeedYielded);
+        assert_eq!(c.d, 0.5);
+        assert!((c.e_avg - -(s.e_max - 0.5)).abs() < 1e-15);
+        assert!(c.e.iter().all(|e| e.abs() <= s.e_max + 1e-15));
+    }
+
+    #[test]
+    fn slowing_at_a_low_speed_end_has_priority_over_steering() {
+        let s = schedule();
+        // range 2 near its low-speed end (e = +1): the downshift point
+        let c = s.allocate(RangeSlot::Forward(1), 0.98, -0.6);
+        assert_eq!(c.limit, StrokeLimit::SteeringYielded);
+        assert_eq!(c.e_avg, 0.98);
+        assert!((c.d - -(s.e_max - 0.98)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn requests_within_the_stroke_limit_pass_unchanged() {
+        let s = schedule();
+        let c = s.allocate(RangeSlot::Forward(2), 0.1, 0.3);
+        assert_eq!(c.limit, StrokeLimit::None);
+        assert_eq!(c.e, [0.1 - 0.3, 0.1 + 0.3]);
+        // e_avg outside the range's sweep is clamped to it
+        let c = s.allocate(RangeSlot::Forward(0), 1.2, 0.0);
+        assert_eq!(c.e_avg, 1.0);
+    }
+
+    #[test]
+    fn yoke_scale_blends_from_pivot_to_moving() {
+        let s = schedule();
+        assert_eq!(
+            s.yoke_scale(RangeSlot::Forward(0), 0.0),
+            s.pivot_full_stroke
+        );
+        assert_eq!(s.yoke_scale(RangeSlot::Forward(0), 0.5), s.yoke_full_stroke);
+        assert_eq!(s.yoke_scale(RangeSlot::Forward(2), 0.0), s.yoke_full_stroke);
+        let mid = s.yoke_scale(RangeSlot::Forward(0), 0.5 * s.pivot_blend_stroke);
+        assert!(mid > s.pivot_full_stroke && mid < s.yoke_full_stroke);
+    }
+}

@@ -111,7 +111,7 @@ impl RangeMap {
         let svd = m.clone().svd(false, false);
         let smax = svd.singular_values.max();
         let smin = svd.singular_values.min();
-        if !(smax > 0.0) || smin / smax < SINGULAR_TOLERANCE {
+        if smax.is_nan() || smax <= 0.0 || smin / smax < SINGULAR_TOLERANCE {
             let free = free_columns(&m);
             return Err(rc.error(
                 "engaged",
