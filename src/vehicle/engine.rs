@@ -1,0 +1,991 @@
+//! The engine: Cummins VTA-903T (600 gross hp at 2600 rpm) on its command schedule.
+//!
+//! Sources: `shared/reference/transmission-vehicle-engine.md` (TVE) §3 (rating), §5.4
+//! (fan and accessories), §5.5 (torque curve, idle, BSFC targets, inertia), §5.6 (command
+//! schedule); the source paper: "The engine is modeled using lookup tables for torque and fuel
+//! consumption vs. speed when operating on the Command Schedule … enforced by the transmission
+//! controller in response to the driver throttle".
+//!
+//! # Model
+//!
+//! Torques are about the crankshaft at speed `ω` (rad/s), `n` = the same speed in rpm.
+//!
+//! * **Friction (motoring) torque** (Chen–Flynn-like, estimate): `T_fric(n) = f0 + f2·n²`.
+//! * **Full-load brake torque** `T_full(n)`: the TVE §5.5 table, linear between breakpoints, end
+//!   value held below the first breakpoint. The table ends at high idle with `T_full = 0`
+//!   (governor droop 2600 → 2850 rpm).
+//! * **Fuelling is expressed as indicated torque** `T_ind ≥ 0` (what the burnt fuel produces
+//!   before friction). The full-load fuelling is `T_ind,full(n) = T_full(n) + T_fric(n)`; past high
+//!   idle the governor's droop line (the table's last segment, in indicated torque) is continued
+//!   until the fuelling reaches zero at the *fuel-cut speed*; below `stall_rpm` there is no fuel.
+//! * **Throttle.** The throttle `θ ∈ [0, 1]` sets the scheduled speed `n_cmd(θ)` (TVE §5.6) and a
+//!   fuelling `T_ind,sched(θ) = φ(θ)·T_ind,full(n_cmd(θ))`, with `φ` the schedule's
+//!   `fuelling_fraction` table. The transmission controller holds `n = n_cmd`, where the engine
+//!   delivers the scheduled brake torque `T_sched(θ) = T_ind,sched(θ) − T_fric(n_cmd)`. With
+//!   `φ(0) = 0` the first few percent of throttle (≈ 2.5 % with the default file) fuel less than
+//!   the friction at `n_cmd`, so `T_sched` is slightly negative there: a small dead band, the
+//!   price of a closed throttle meaning overrun fuel cut.
+//! * **Idle governor** (droop): `T_ind,idle(n) = T_ind,full(n)·clamp((n_idle − n)/Δn_idle, 0, 1)`,
+//!   full fuel at `n ≤ n_idle − Δn_idle`, none at `n_idle`, so the engine holds just below idle
+//!   against its friction, fan and accessories.
+//! * **Stall**: below `stall_rpm` nothing fires (`T_ind = 0`), a deliberate step: reaching it
+//!   ends a run (DESIGN: engine stall is a diagnosed failure, not a state to integrate through).
+//! * **Fuelling at actual speed**: `T_ind = min(T_ind,full(n), max(T_ind,sched(θ), T_ind,idle(n)))`.
+//!   Brake (gross) torque `T_gross = T_ind − T_fric`: positive when fuelled above friction,
+//!   `−T_fric` when the fuel is cut (the engine is motored and absorbs its friction).
+//! * **Fan and accessories**: `P_fan = P_fan,ref·(n/n_ref)³`, so `T_fan = P_fan/ω`; a constant
+//!   accessory power `P_acc`, `T_acc = P_acc/max(ω, ω_idle)` (constant torque below idle, so it
+//!   does not diverge as the engine slows). Net torque to the transmission
+//!   `T_net = T_gross − T_fan − T_acc`.
+//! * **Fuel** (Willans-type, estimate): indicated efficiency
+//!   `η_ind(n) = η_peak − c·((n − n_best)/Δn)²`; fuel power `P_fuel = T_ind·ω/η_ind(n)`; mass rate
+//!   `ṁ = P_fuel/LHV`; volume rate `ṁ/ρ_fuel`.
+//!
+//! ## Why the `min` is taken on indicated torque
+//!
+//! The brief's form `T_gross = min(T_sched(θ), T_full(n))` with "fuelled while `T_gross > 0`,
+//! motored (`−T_fric`) at zero" makes the net torque jump by `T_fric` (~160–270 N·m) whenever the
+//! brake torque reaches zero (closed throttle, high idle, the idle set point). Fuelling expressed
+//! as indicated torque reaches zero continuously instead, and at the schedule point `n = n_cmd` the
+//! two forms agree exactly (`T_gross = T_sched(θ)`). Off the schedule point the fuel per cycle is
+//! held (a fuel-rack model) rather than the brake torque; the two differ by
+//! `T_fric(n_cmd) − T_fric(n)`.
+//!
+//! ## Energy audit (exact identities, tested)
+//!
+//! `P_fuel·η_ind = T_ind·ω`, `T_ind = T_gross + T_fric`, `T_gross = T_net + T_fan + T_acc`.
+
+use serde::Deserialize;
+
+use super::table::Table1;
+use crate::units::RADPS_PER_RPM;
+use crate::validate::{Checker, SpecError};
+
+/// Grams per kilogram (BSFC is quoted in g/kWh).
+const G_PER_KG: f64 = 1000.0;
+/// Seconds per hour (L/h, g/kWh).
+const S_PER_H: f64 = 3600.0;
+/// Watts per kilowatt (g/kWh).
+const W_PER_KW: f64 = 1000.0;
+
+/// `[engine]`: the engine spec as read from the vehicle file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineSpec {
+    /// Low idle speed, rpm: the idle governor's set point (zero fuelling there).
+    pub idle_rpm: f64,
+    /// Idle governor droop, rpm: full fuelling at `idle_rpm − idle_droop_rpm` and below.
+    pub idle_droop_rpm: f64,
+    /// Rated speed, rpm (the advertised power point; must be a point inside the table).
+    pub rated_rpm: f64,
+    /// Below this speed the engine does not fire (no fuel): it has stalled.
+    pub stall_rpm: f64,
+    /// Crankshaft, flywheel and damper inertia, kg·m².
+    pub inertia_kgm2: f64,
+    /// Transmission input (and HSU rotating groups) reflected to the crankshaft, kg·m².
+    pub transmission_input_inertia_kgm2: f64,
+    /// `[engine.full_load]`: full-load brake torque vs speed; the last point is high idle.
+    pub full_load: FullLoadSpec,
+    /// `[engine.schedule]`: the command schedule, throttle → speed and fuelling.
+    pub schedule: ScheduleSpec,
+    /// `[engine.friction]`: motoring torque law.
+    pub friction: FrictionSpec,
+    /// `[engine.fuel]`: indicated efficiency law and fuel properties.
+    pub fuel: FuelSpec,
+    /// `[engine.accessories]`: cooling fan and constant accessory load.
+    pub accessories: AccessorySpec,
+}
+
+/// `[engine.full_load]`: full-load (maximum) brake torque at the crankshaft.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FullLoadSpec {
+    /// Breakpoint speeds, rpm, strictly increasing; the last is high idle.
+    pub speed_rpm: Vec<f64>,
+    /// Gross brake torque at each speed, N·m: positive except the last (0 at high idle).
+    pub torque_nm: Vec<f64>,
+}
+
+/// `[engine.schedule]`: the command schedule (TVE §5.6).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScheduleSpec {
+    /// Throttle breakpoints in [0, 1], strictly increasing from 0 to 1.
+    pub throttle: Vec<f64>,
+    /// Scheduled engine speed at each throttle, rpm, strictly increasing.
+    pub speed_rpm: Vec<f64>,
+    /// Fuelling at each throttle as a fraction of full-load indicated torque at the scheduled
+    /// speed, in [0, 1], non-decreasing.
+    pub fuelling_fraction: Vec<f64>,
+}
+
+/// `[engine.friction]`: `T_fric(n) = f0 + f2·n²`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionSpec {
+    /// Constant part, N·m.
+    pub f0_nm: f64,
+    /// Quadratic coefficient, N·m/rpm².
+    pub f2_nm_per_rpm2: f64,
+}
+
+/// `[engine.fuel]`: `η_ind(n) = η_peak − c·((n − n_best)/Δn)²`, and the fuel.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FuelSpec {
+    /// Peak indicated efficiency, in (0, 1).
+    pub eta_peak: f64,
+    /// Speed of peak indicated efficiency, rpm.
+    pub best_rpm: f64,
+    /// Efficiency drop `c` at one width from the best speed.
+    pub curvature: f64,
+    /// Width `Δn`, rpm.
+    pub width_rpm: f64,
+    /// Lower heating value, J/kg.
+    pub lhv_j_per_kg: f64,
+    /// Fuel density, kg/L.
+    pub density_kg_per_l: f64,
+}
+
+/// `[engine.accessories]`: fan `P_fan = P_ref·(n/n_ref)³` plus a constant power.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AccessorySpec {
+    /// Fan power at `fan_reference_rpm`, W.
+    pub fan_power_w: f64,
+    /// Speed at which the fan draws `fan_power_w`, rpm.
+    pub fan_reference_rpm: f64,
+    /// Constant accessory power (alternator, pumps), W.
+    pub constant_power_w: f64,
+}
+
+impl EngineSpec {
+    /// Checks every value; `c` is the checker of the `[engine]` table (e.g.
+    /// `Checker::new(file).sub("engine")`), so errors name `engine.full_load.torque_nm` and so on.
+    pub fn validate(&self, c: &Checker) -> Result<(), SpecError> {
+        c.positive("inertia_kgm2", self.inertia_kgm2)?;
+        c.non_negative(
+            "transmission_input_inertia_kgm2",
+            self.transmission_input_inertia_kgm2,
+        )?;
+
+        let fl = c.sub("full_load");
+        fl.increasing("speed_rpm", &self.full_load.speed_rpm, 2)?;
+        let speeds = &self.full_load.speed_rpm;
+        let torques = &self.full_load.torque_nm;
+        if torques.len() != speeds.len() {
+            return Err(fl.error(
+                "torque_nm",
+                format!(
+                    "needs one entry per speed_rpm entry ({}), found {}",
+                    speeds.len(),
+                    torques.len()
+                ),
+            ));
+        }
+        let last = torques.len() - 1;
+        for (i, &t) in torques.iter().enumerate() {
+            let ok = t.is_finite() && if i == last { t == 0.0 } else { t > 0.0 };
+            if !ok {
+                return Err(fl.error(
+                    "torque_nm",
+                    format!(
+                        "entry {i} is {t}: every entry must be > 0 except the last, which must be \
+                         0 (high idle, where the governor droop ends)"
+                    ),
+                ));
+            }
+        }
+        let (n_first, n_high_idle) = (speeds[0], speeds[last]);
+
+        c.positive("stall_rpm", self.stall_rpm)?;
+        c.positive("idle_droop_rpm", self.idle_droop_rpm)?;
+        c.in_range("idle_rpm", self.idle_rpm, self.stall_rpm, n_high_idle)?;
+        if self.idle_rpm - self.idle_droop_rpm < self.stall_rpm {
+            return Err(c.error(
+                "idle_droop_rpm",
+                format!(
+                    "idle_rpm − idle_droop_rpm = {} must not be below stall_rpm = {}",
+                    self.idle_rpm - self.idle_droop_rpm,
+                    self.stall_rpm
+                ),
+            ));
+        }
+        if !(self.rated_rpm > self.idle_rpm && self.rated_rpm < n_high_idle)
+            || self.rated_rpm < n_first
+        {
+            return Err(c.error(
+                "rated_rpm",
+                format!(
+                    "must lie above idle_rpm ({}) and inside the full-load table below high idle \
+                     ({n_first}..{n_high_idle}), found {}",
+                    self.idle_rpm, self.rated_rpm
+                ),
+            ));
+        }
+
+        let f = c.sub("friction");
+        f.non_negative("f0_nm", self.friction.f0_nm)?;
+        f.non_negative("f2_nm_per_rpm2", self.friction.f2_nm_per_rpm2)?;
+        // The governor droop must cut fuelling: indicated torque falls over the last segment.
+        let fric = |n: f64| self.friction.f0_nm + self.friction.f2_nm_per_rpm2 * n * n;
+        let ind_prev = torques[last - 1] + fric(speeds[last - 1]);
+        let ind_last = fric(n_high_idle);
+        if ind_last >= ind_prev {
+            return Err(fl.error(
+                "torque_nm",
+                format!(
+                    "the last segment (the governor droop to high idle) must reduce fuelling; \
+                     indicated torque goes from {ind_prev} to {ind_last} N·m"
+                ),
+            ));
+        }
+
+        let s = c.sub("schedule");
+        let sch = &self.schedule;
+        s.increasing("throttle", &sch.throttle, 2)?;
+        if sch.throttle[0] != 0.0 || sch.throttle[sch.throttle.len() - 1] != 1.0 {
+            return Err(s.error(
+                "throttle",
+                format!(
+                    "must run from 0 to 1, found {} .. {}",
+                    sch.throttle[0],
+                    sch.throttle[sch.throttle.len() - 1]
+                ),
+            ));
+        }
+        for (key, len) in [
+            ("speed_rpm", sch.speed_rpm.len()),
+            ("fuelling_fraction", sch.fuelling_fraction.len()),
+        ] {
+            if len != sch.throttle.len() {
+                return Err(s.error(
+                    key,
+                    format!(
+                        "needs one entry per throttle entry ({}), found {len}",
+                        sch.throttle.len()
+                    ),
+                ));
+            }
+        }
+        s.increasing("speed_rpm", &sch.speed_rpm, 2)?;
+        for (i, &n) in sch.speed_rpm.iter().enumerate() {
+            if !(self.idle_rpm..=n_high_idle).contains(&n) {
+                return Err(s.error(
+                    "speed_rpm",
+                    format!(
+                        "entry {i} is {n}: scheduled speeds must lie within idle_rpm .. high \
+                         idle ({} .. {n_high_idle})",
+                        self.idle_rpm
+                    ),
+                ));
+            }
+        }
+        for (i, &p) in sch.fuelling_fraction.iter().enumerate() {
+            let prev = if i == 0 {
+                0.0
+            } else {
+                sch.fuelling_fraction[i - 1]
+            };
+            if !(p.is_finite() && (0.0..=1.0).contains(&p) && p >= prev) {
+                return Err(s.error(
+                    "fuelling_fraction",
+                    format!("entry {i} is {p}: entries must be in [0, 1] and non-decreasing"),
+                ));
+            }
+        }
+
+        let u = c.sub("fuel");
+        let fu = &self.fuel;
+        if !(fu.eta_peak.is_finite() && fu.eta_peak > 0.0 && fu.eta_peak < 1.0) {
+            return Err(u.error(
+                "eta_peak",
+                format!("must be in (0, 1), found {}", fu.eta_peak),
+            ));
+        }
+        u.positive("best_rpm", fu.best_rpm)?;
+        u.non_negative("curvature", fu.curvature)?;
+        u.positive("width_rpm", fu.width_rpm)?;
+        u.positive("lhv_j_per_kg", fu.lhv_j_per_kg)?;
+        u.positive("density_kg_per_l", fu.density_kg_per_l)?;
+        // The efficiency parabola must stay positive wherever the engine can be fuelled
+        // (stall .. fuel cut); its minimum over an interval is at one of the ends.
+        let n_cut = fuel_cut_rpm(n_high_idle, speeds[last - 1], ind_prev, ind_last);
+        for n in [self.stall_rpm, n_cut] {
+            let eta = eta_ind_rpm(fu, n);
+            if eta.is_nan() || eta <= 0.0 {
+                return Err(u.error(
+                    "curvature",
+                    format!(
+                        "indicated efficiency must stay > 0 from stall to fuel cut; it is {eta} \
+                         at {n:.0} rpm"
+                    ),
+                ));
+            }
+        }
+
+        let a = c.sub("accessories");
+        a.non_negative("fan_power_w", self.accessories.fan_power_w)?;
+        a.positive("fan_reference_rpm", self.accessories.fan_reference_rpm)?;
+        a.non_negative("constant_power_w", self.accessories.constant_power_w)?;
+        Ok(())
+    }
+}
+
+/// Indicated efficiency at `n` rpm (the spec's parabola).
+fn eta_ind_rpm(f: &FuelSpec, n_rpm: f64) -> f64 {
+    let x = (n_rpm - f.best_rpm) / f.width_rpm;
+    f.eta_peak - f.curvature * x * x
+}
+
+/// The speed where the governor's droop line, continued in indicated torque past high idle,
+/// reaches zero fuelling. `ind_prev` is the indicated torque at `n_prev`, `ind_last` at high idle.
+fn fuel_cut_rpm(n_high_idle: f64, n_prev: f64, ind_prev: f64, ind_last: f64) -> f64 {
+    let slope = (ind_last - ind_prev) / (n_high_idle - n_prev); // < 0, checked by validate
+    n_high_idle + ind_last / (-slope)
+}
+
+/// Every torque of one engine evaluation, N·m about the crankshaft.
+///
+/// Identities (exact): `indicated_nm = gross_nm + friction_nm`,
+/// `gross_nm = net_nm + fan_nm + accessory_nm`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EngineTorque {
+    /// Brake torque before fan and accessories; `−friction_nm` when the fuel is cut.
+    pub gross_nm: f64,
+    /// Internal friction at this speed: covered by the fuel when fuelled, absorbed from the
+    /// transmission when motored.
+    pub friction_nm: f64,
+    /// Constant-power accessory torque.
+    pub accessory_nm: f64,
+    /// Cooling fan torque.
+    pub fan_nm: f64,
+    /// Torque delivered to the transmission input (negative when motored).
+    pub net_nm: f64,
+    /// Indicated torque, the fuelling (≥ 0).
+    pub indicated_nm: f64,
+    /// True when fuel is being burnt (`indicated_nm > 0`).
+    pub fuelled: bool,
+}
+
+/// The runtime engine: the spec converted to rad/s and tables, ready for per-step use.
+#[derive(Debug, Clone)]
+pub struct Engine {
+    full_load: Table1,
+    sched_speed: Table1,
+    sched_fraction: Table1,
+    f0_nm: f64,
+    f2_nm_per_radps2: f64,
+    w_stall: f64,
+    w_idle: f64,
+    w_idle_droop: f64,
+    w_rated: f64,
+    w_high_idle: f64,
+    w_cut: f64,
+    ind_high_idle_nm: f64,
+    droop_slope_nm_per_radps: f64,
+    eta_peak: f64,
+    eta_curv: f64,
+    w_best: f64,
+    w_width: f64,
+    lhv_j_per_kg: f64,
+    density_kg_per_l: f64,
+    fan_coeff: f64,
+    acc_power_w: f64,
+    inertia_kgm2: f64,
+    trans_inertia_kgm2: f64,
+    max_power_w: f64,
+}
+
+impl Engine {
+    /// Validates `spec` (errors named under `c`, the `[engine]` checker) and builds the engine.
+    pub fn from_spec(spec: &EngineSpec, c: &Checker) -> Result<Self, SpecError> {
+        spec.validate(c)?;
+        let to_w = |v: &Vec<f64>| v.iter().map(|n| n * RADPS_PER_RPM).collect::<Vec<_>>();
+        let table_err = |key: &str| c.error(key, "table could not be built (invalid breakpoints)");
+        let full_load = Table1::new(
+            to_w(&spec.full_load.speed_rpm),
+            spec.full_load.torque_nm.clone(),
+        )
+        .ok_or_else(|| table_err("full_load"))?;
+        let sched_speed = Table1::new(
+            spec.schedule.throttle.clone(),
+            to_w(&spec.schedule.speed_rpm),
+        )
+        .ok_or_else(|| table_err("schedule.speed_rpm"))?;
+        let sched_fraction = Table1::new(
+            spec.schedule.throttle.clone(),
+            spec.schedule.fuelling_fraction.clone(),
+        )
+        .ok_or_else(|| table_err("schedule.fuelling_fraction"))?;
+
+        let f2_nm_per_radps2 = spec.friction.f2_nm_per_rpm2 / (RADPS_PER_RPM * RADPS_PER_RPM);
+        let n = spec.full_load.speed_rpm.len();
+        let ws = full_load.xs();
+        let ts = full_load.ys();
+        let fric = |w: f64| spec.friction.f0_nm + f2_nm_per_radps2 * w * w;
+        let (w_prev, w_high_idle) = (ws[n - 2], ws[n - 1]);
+        let ind_prev = ts[n - 2] + fric(w_prev);
+        let ind_high_idle_nm = ts[n - 1] + fric(w_high_idle);
+        let droop_slope = (ind_high_idle_nm - ind_prev) / (w_high_idle - w_prev);
+        let w_cut = w_high_idle + ind_high_idle_nm / (-droop_slope);
+
+        // Maximum of P = T·ω over the piecewise-linear curve: at a breakpoint or at the vertex
+        // of a falling segment's parabola.
+        let mut max_power_w = 0.0_f64;
+        for i in 0..n {
+            max_power_w = max_power_w.max(ts[i] * ws[i]);
+            if i + 1 < n {
+                let k = (ts[i + 1] - ts[i]) / (ws[i + 1] - ws[i]);
+                if k < 0.0 {
+                    let w_v = -(ts[i] - k * ws[i]) / (2.0 * k);
+                    if w_v > ws[i] && w_v < ws[i + 1] {
+                        max_power_w = max_power_w.max(full_load.eval(w_v) * w_v);
+                    }
+                }
+            }
+        }
+
+        let acc = &spec.accessories;
+        let w_fan_ref = acc.fan_reference_rpm * RADPS_PER_RPM;
+        Ok(Self {
+            full_load,
+            sched_speed,
+            sched_fraction,
+            f0_nm: spec.friction.f0_nm,
+            f2_nm_per_radps2,
+            w_stall: spec.stall_rpm * RADPS_PER_RPM,
+            w_idle: spec.idle_rpm * RADPS_PER_RPM,
+            w_idle_droop: spec.idle_droop_rpm * RADPS_PER_RPM,
+            w_rated: spec.rated_rpm * RADPS_PER_RPM,
+            w_high_idle,
+            w_cut,
+            ind_high_idle_nm,
+            droop_slope_nm_per_radps: droop_slope,
+            eta_peak: spec.fuel.eta_peak,
+            eta_curv: spec.fuel.curvature,
+            w_best: spec.fuel.best_rpm * RADPS_PER_RPM,
+            w_width: spec.fuel.width_rpm * RADPS_PER_RPM,
+            lhv_j_per_kg: spec.fuel.lhv_j_per_kg,
+            density_kg_per_l: spec.fuel.density_kg_per_l,
+            // T_fan = P_ref·(ω/ω_ref)³/ω = (P_ref/ω_ref³)·ω²
+            fan_coeff: acc.fan_power_w / (w_fan_ref * w_fan_ref * w_fan_ref),
+            acc_power_w: acc.constant_power_w,
+            inertia_kgm2: spec.inertia_kgm2,
+            trans_inertia_kgm2: spec.transmission_input_inertia_kgm2,
+            max_power_w,
+        })
+    }
+
+    /// Low idle speed, rad/s.
+    pub fn idle_speed_radps(&self) -> f64 {
+        self.w_idle
+    }
+    /// Rated speed, rad/s.
+    pub fn rated_speed_radps(&self) -> f64 {
+        self.w_rated
+    }
+    /// High idle (no-load governed) speed, rad/s: the last full-load breakpoint.
+    pub fn high_idle_speed_radps(&self) -> f64 {
+        self.w_high_idle
+    }
+    /// Speed above which no fuel is injected (droop line continued past high idle), rad/s.
+    pub fn fuel_cut_speed_radps(&self) -> f64 {
+        self.w_cut
+    }
+    /// Speed below which the engine does not fire (stalled), rad/s.
+    pub fn stall_speed_radps(&self) -> f64 {
+        self.w_stall
+    }
+    /// Crankshaft, flywheel and damper inertia, kg·m².
+    pub fn inertia_kgm2(&self) -> f64 {
+        self.inertia_kgm2
+    }
+    /// Transmission input inertia reflected to the crankshaft, kg·m².
+    pub fn transmission_input_inertia_kgm2(&self) -> f64 {
+        self.trans_inertia_kgm2
+    }
+    /// Engine plus reflected transmission input inertia, kg·m².
+    pub fn total_inertia_kgm2(&self) -> f64 {
+        self.inertia_kgm2 + self.trans_inertia_kgm2
+    }
+    /// Maximum gross brake power on the full-load curve, W.
+    pub fn max_power_w(&self) -> f64 {
+        self.max_power_w
+    }
+    /// Fuel lower heating value, J/kg.
+    pub fn lhv_j_per_kg(&self) -> f64 {
+        self.lhv_j_per_kg
+    }
+    /// Fuel density, kg/L.
+    pub fn fuel_density_kg_per_l(&self) -> f64 {
+        self.density_kg_per_l
+    }
+
+    /// A speed argument made safe: negative or NaN speeds count as standstill.
+    #[inline]
+    fn clamp_speed(w_radps: f64) -> f64 {
+        if w_radps > 0.0 {
+            w_radps
+        } else {
+            0.0
+        }
+    }
+
+    /// A throttle argument made safe: clamped to [0, 1], NaN counts as closed.
+    #[inline]
+    fn clamp_throttle(throttle: f64) -> f64 {
+        if throttle > 0.0 {
+            throttle.min(1.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// Scheduled engine speed `n_cmd(θ)` (TVE §5.6), rad/s.
+    #[inline]
+    pub fn scheduled_speed_radps(&self, throttle: f64) -> f64 {
+        self.sched_speed.eval(Self::clamp_throttle(throttle))
+    }
+
+    /// Fuelling on the schedule, `T_ind,sched(θ) = φ(θ)·T_ind,full(n_cmd(θ))`, N·m.
+    #[inline]
+    fn scheduled_indicated_nm(&self, throttle: f64) -> f64 {
+        let th = Self::clamp_throttle(throttle);
+        self.sched_fraction.eval(th) * self.indicated_full_load_nm(self.sched_speed.eval(th))
+    }
+
+    /// Gross brake torque at the schedule point, `T_sched(θ) = T_ind,sched(θ) − T_fric(n_cmd)`,
+    /// N·m: what the engine delivers (before fan and accessories) while the transmission
+    /// controller holds it at `n_cmd(θ)`.
+    #[inline]
+    pub fn scheduled_torque_nm(&self, throttle: f64) -> f64 {
+        let w = self.scheduled_speed_radps(throttle);
+        self.scheduled_indicated_nm(throttle) - self.friction_torque_nm(w)
+    }
+
+    /// Motoring (friction) torque `T_fric = f0 + f2·n²`, N·m.
+    #[inline]
+    pub fn friction_torque_nm(&self, w_radps: f64) -> f64 {
+        let w = Self::clamp_speed(w_radps);
+        self.f0_nm + self.f2_nm_per_radps2 * w * w
+    }
+
+    /// Cooling fan torque `P_fan,ref·(ω/ω_ref)³/ω`, N·m.
+    #[inline]
+    pub fn fan_torque_nm(&self, w_radps: f64) -> f64 {
+        let w = Self::clamp_speed(w_radps);
+        self.fan_coeff * w * w
+    }
+
+    /// Constant-power accessory torque `P_acc/max(ω, ω_idle)`, N·m.
+    #[inline]
+    pub fn accessory_torque_nm(&self, w_radps: f64) -> f64 {
+        self.acc_power_w / Self::clamp_speed(w_radps).max(self.w_idle)
+    }
+
+    /// Full-load fuelling as indicated torque, N·m: `T_full + T_fric` from stall to high idle,
+    /// the droop line continued to zero at the fuel-cut speed, zero below stall.
+    #[inline]
+    pub fn indicated_full_load_nm(&self, w_radps: f64) -> f64 {
+        let w = Self::clamp_speed(w_radps);
+        if w < self.w_stall {
+            0.0
+        } else if w <= self.w_high_idle {
+            self.full_load.eval(w) + self.friction_torque_nm(w)
+        } else {
+            (self.ind_high_idle_nm + self.droop_slope_nm_per_radps * (w - self.w_high_idle))
+                .max(0.0)
+        }
+    }
+
+    /// Maximum gross brake torque at `w`, N·m: the table from stall to high idle, negative past
+    /// high idle (down to `−T_fric` at fuel cut) and `−T_fric` below stall.
+    #[inline]
+    pub fn full_load_torque_nm(&self, w_radps: f64) -> f64 {
+        self.indicated_full_load_nm(w_radps) - self.friction_torque_nm(w_radps)
+    }
+
+    /// Indicated efficiency `η_ind(n) = η_peak − c·((n − n_best)/Δn)²`.
+    #[inline]
+    pub fn indicated_efficiency(&self, w_radps: f64) -> f64 {
+        let x = (Self::clamp_speed(w_radps) - self.w_best) / self.w_width;
+        self.eta_peak - self.eta_curv * x * x
+    }
+
+    /// Every torque at speed `w_radps` and throttle `throttle` (see the module docs).
+    #[inline]
+    pub fn torque(&self, w_radps: f64, throttle: f64) -> EngineTorque {
+        let w = Self::clamp_speed(w_radps);
+        let ind_full = self.indicated_full_load_nm(w);
+        let idle_share = ((self.w_idle - w) / self.w_idle_droop).clamp(0.0, 1.0);
+        let ind_idle = ind_full * idle_share;
+        let indicated_nm = ind_full.min(self.scheduled_indicated_nm(throttle).max(ind_idle));
+        let friction_nm = self.friction_torque_nm(w);
+        let fan_nm = self.fan_torque_nm(w);
+        let accessory_nm = self.accessory_torque_nm(w);
+        let gross_nm = indicated_nm - friction_nm;
+        EngineTorque {
+            gross_nm,
+            friction_nm,
+            accessory_nm,
+            fan_nm,
+            net_nm: gross_nm - fan_nm - accessory_nm,
+            indicated_nm,
+            fuelled: indicated_nm > 0.0,
+        }
+    }
+
+    /// Fuel mass rate `ṁ = T_ind·ω/(η_ind·LHV)`, kg/s (never negative).
+    #[inline]
+    pub fn fuel_rate_kgps(&self, w_radps: f64, t: &EngineTorque) -> f64 {
+        self.fuel_power_w(w_radps, t) / self.lhv_j_per_kg
+    }
+
+    /// Fuel (chemical) power `T_ind·ω/η_ind`, W (never negative).
+    #[inline]
+    pub fn fuel_power_w(&self, w_radps: f64, t: &EngineTorque) -> f64 {
+        let w = Self::clamp_speed(w_radps);
+        let p_ind = t.indicated_nm * w;
+        if p_ind > 0.0 {
+            p_ind / self.indicated_efficiency(w)
+        } else {
+            0.0
+        }
+    }
+
+    /// Fuel volume rate, L/h.
+    #[inline]
+    pub fn fuel_lph(&self, w_radps: f64, t: &EngineTorque) -> f64 {
+        self.fuel_rate_kgps(w_radps, t) / self.density_kg_per_l * S_PER_H
+    }
+
+    /// Brake-specific fuel consumption at speed `w_radps` and gross brake torque
+    /// `gross_nm`, g/kWh: `ṁ/(T_gross·ω)` with `T_ind = T_gross + T_fric`. `None` when the brake
+    /// power is not positive or the engine cannot be fuelled at that speed (below stall, past
+    /// fuel cut). The full-load limit is not applied: this evaluates the fuel map anywhere.
+    pub fn bsfc_g_per_kwh(&self, w_radps: f64, gross_nm: f64) -> Option<f64> {
+        let w = Self::clamp_speed(w_radps);
+        let p_brake_w = gross_nm * w;
+        if p_brake_w.is_nan() || p_brake_w <= 0.0 || w < self.w_stall || w > self.w_cut {
+            return None;
+        }
+        let friction_nm = self.friction_torque_nm(w);
+        let t = EngineTorque {
+            gross_nm,
+            friction_nm,
+            accessory_nm: 0.0,
+            fan_nm: 0.0,
+            net_nm: gross_nm,
+            indicated_nm: gross_nm + friction_nm,
+            fuelled: true,
+        };
+        Some(self.fuel_rate_kgps(w, &t) * G_PER_KG * S_PER_H / (p_brake_w / W_PER_KW))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::{radps_to_rpm, rpm_to_radps};
+    use crate::vehicle::parts_spec::PlantPartsSpec;
+
+    fn spec() -> EngineSpec {
+        PlantPartsSpec::embedded_default().unwrap().engine
+    }
+
+    fn engine() -> Engine {
+        Engine::from_spec(&spec(), &Checker::new("test").sub("engine")).unwrap()
+    }
+
+    fn err_text(s: &EngineSpec) -> String {
+        s.validate(&Checker::new("v.toml").sub("engine"))
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn full_load_table_is_interpolated_linearly() {
+        let e = engine();
+        let s = spec();
+        for (&n, &t) in s.full_load.speed_rpm.iter().zip(&s.full_load.torque_nm) {
+            if n >= s.stall_rpm {
+                assert!(
+                    (e.full_load_torque_nm(rpm_to_radps(n)) - t).abs() < 1e-9,
+                    "{n}"
+                );
+            }
+        }
+        // TVE §5.5: 1800 → 1880, 2000 → 1890; midpoint 1900 → 1885.
+        assert!((e.full_load_torque_nm(rpm_to_radps(1900.0)) - 1885.0).abs() < 1e-9);
+        // governor droop: 800 at 2750, 0 at 2850, half-way 400 at 2800.
+        assert!((e.full_load_torque_nm(rpm_to_radps(2800.0)) - 400.0).abs() < 1e-9);
+        // Rated point: 1642 N·m at 2600 rpm → 447 kW (600 hp), the curve's maximum.
+        assert!((e.max_power_w() - 1642.0 * rpm_to_radps(2600.0)).abs() < 1e-6);
+        assert!((e.max_power_w() / 1000.0 - 447.1).abs() < 0.1);
+    }
+
+    #[test]
+    fn schedule_is_monotone_in_speed_and_power() {
+        let e = engine();
+        assert!((radps_to_rpm(e.scheduled_speed_radps(0.0)) - 750.0).abs() < 1e-9);
+        assert!((radps_to_rpm(e.scheduled_speed_radps(0.3)) - 1600.0).abs() < 1e-9);
+        assert!((radps_to_rpm(e.scheduled_speed_radps(1.0)) - 2600.0).abs() < 1e-9);
+        // Full throttle delivers rated torque at rated speed.
+        assert!((e.scheduled_torque_nm(1.0) - 1642.0).abs() < 1e-9);
+        // Speed and brake power rise with throttle (the throttle is a power demand). Torque
+        // need not: above 70 % the schedule follows the falling full-load curve to rated.
+        let (mut w0, mut p0) = (f64::MIN, f64::MIN);
+        for i in 0..=1000 {
+            let th = i as f64 / 1000.0;
+            let w = e.scheduled_speed_radps(th);
+            let t = e.scheduled_torque_nm(th);
+            let p = t * w;
+            assert!(w > w0 && p >= p0, "θ = {th}: {w} {t} {p}");
+            (w0, p0) = (w, p);
+            // The schedule never asks for more than full load at n_cmd.
+            assert!(t <= e.full_load_torque_nm(w) + 1e-9);
+        }
+        // Out-of-range throttles are clamped, NaN is closed.
+        assert_eq!(e.scheduled_speed_radps(2.0), e.scheduled_speed_radps(1.0));
+        assert_eq!(e.scheduled_speed_radps(f64::NAN), e.idle_speed_radps());
+    }
+
+    #[test]
+    fn on_the_schedule_the_engine_delivers_the_scheduled_torque() {
+        let e = engine();
+        for th in [0.1, 0.3, 0.5, 0.7, 0.85, 1.0] {
+            let w = e.scheduled_speed_radps(th);
+            let t = e.torque(w, th);
+            assert!(
+                (t.gross_nm - e.scheduled_torque_nm(th)).abs() < 1e-9,
+                "θ = {th}"
+            );
+            assert!(t.fuelled);
+        }
+    }
+
+    #[test]
+    fn scheduled_brake_fractions_are_the_intended_ones() {
+        // The fuelling fractions in the TOML were chosen so the brake torque at n_cmd is
+        // 0.50/0.75/0.90/0.97/1.00 of full load at 10/30/50/70/100 % (see the TOML comment).
+        let e = engine();
+        for (th, frac) in [
+            (0.1, 0.50),
+            (0.3, 0.75),
+            (0.5, 0.90),
+            (0.7, 0.97),
+            (1.0, 1.0),
+        ] {
+            let w = e.scheduled_speed_radps(th);
+            let got = e.scheduled_torque_nm(th) / e.full_load_torque_nm(w);
+            assert!((got - frac).abs() < 0.01, "θ = {th}: {got}");
+        }
+    }
+
+    #[test]
+    fn governors_cut_fuel_above_high_idle_and_give_full_load_below_idle_droop() {
+        let e = engine();
+        let s = spec();
+        // High idle: zero brake torque at full throttle; past the fuel cut no fuel at all.
+        let hi = e.torque(e.high_idle_speed_radps(), 1.0);
+        assert!(hi.gross_nm.abs() < 1e-9 && hi.fuelled);
+        assert!(e.fuel_cut_speed_radps() > e.high_idle_speed_radps());
+        let over = e.torque(e.fuel_cut_speed_radps() + 1.0, 1.0);
+        assert!(!over.fuelled && over.indicated_nm == 0.0);
+        assert_eq!(over.gross_nm, -over.friction_nm);
+        // Between high idle and fuel cut the brake torque is negative but fuelling positive.
+        let mid = 0.5 * (e.high_idle_speed_radps() + e.fuel_cut_speed_radps());
+        let t = e.torque(mid, 1.0);
+        assert!(t.gross_nm < 0.0 && t.fuelled);
+        // Closed throttle above idle: fuel cut, engine braking with its friction.
+        let t = e.torque(rpm_to_radps(1500.0), 0.0);
+        assert!(!t.fuelled && t.gross_nm == -t.friction_nm && t.net_nm < t.gross_nm);
+        // At or below idle − droop: full load even with the throttle closed.
+        let w = rpm_to_radps(s.idle_rpm - s.idle_droop_rpm);
+        let t = e.torque(w, 0.0);
+        assert!((t.gross_nm - e.full_load_torque_nm(w)).abs() < 1e-9);
+        let t = e.torque(rpm_to_radps(s.idle_rpm - s.idle_droop_rpm - 30.0), 0.0);
+        assert!(t.fuelled && t.gross_nm > 0.0);
+        // Exactly at idle: no fuel from the idle governor.
+        assert_eq!(e.torque(e.idle_speed_radps(), 0.0).indicated_nm, 0.0);
+        // Below stall: nothing fires.
+        assert!(!e.torque(0.9 * e.stall_speed_radps(), 1.0).fuelled);
+    }
+
+    #[test]
+    fn torque_is_continuous_where_fuelling_reaches_zero() {
+        // No step of T_fric at fuel cut: approach each zero-fuelling point from both sides.
+        let e = engine();
+        let eps = 1e-7;
+        let w_idle = e.idle_speed_radps();
+        let a = e.torque(w_idle - eps, 0.0).net_nm;
+        let b = e.torque(w_idle + eps, 0.0).net_nm;
+        assert!((a - b).abs() < 1e-3, "{a} {b}");
+        let w_cut = e.fuel_cut_speed_radps();
+        let a = e.torque(w_cut - eps, 1.0).net_nm;
+        let b = e.torque(w_cut + eps, 1.0).net_nm;
+        assert!((a - b).abs() < 1e-3, "{a} {b}");
+        let w = rpm_to_radps(1400.0);
+        let a = e.torque(w, 0.0).net_nm;
+        let b = e.torque(w, 1e-9).net_nm;
+        assert!((a - b).abs() < 1e-3, "{a} {b}");
+    }
+
+    #[test]
+    fn idle_governor_holds_idle_against_the_accessory_load() {
+        // Free engine at closed throttle: find where net torque is zero (bisection) — it must be
+        // inside the idle droop band, and the net torque must restore that speed (stable).
+        let e = engine();
+        let s = spec();
+        let (mut lo, mut hi) = (
+            rpm_to_radps(s.idle_rpm - s.idle_droop_rpm),
+            e.idle_speed_radps(),
+        );
+        assert!(e.torque(lo, 0.0).net_nm > 0.0 && e.torque(hi, 0.0).net_nm < 0.0);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if e.torque(mid, 0.0).net_nm > 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let n_eq = radps_to_rpm(lo);
+        assert!(
+            n_eq > s.idle_rpm - s.idle_droop_rpm && n_eq < s.idle_rpm,
+            "{n_eq}"
+        );
+        // Out-of-sample check (TVE §5.5): idle fuel 4–6 L/h with accessories.
+        let lph = e.fuel_lph(lo, &e.torque(lo, 0.0));
+        assert!(
+            (4.0..=6.0).contains(&lph),
+            "idle fuel {lph} L/h at {n_eq} rpm"
+        );
+    }
+
+    fn bsfc_at(e: &Engine, n_rpm: f64, load: f64) -> f64 {
+        let w = rpm_to_radps(n_rpm);
+        e.bsfc_g_per_kwh(w, load * e.full_load_torque_nm(w))
+            .unwrap()
+    }
+
+    #[test]
+    fn bsfc_matches_the_tve_points_within_5_percent() {
+        // TVE §5.5. Calibration targets (the parameters were chosen for these, see the TOML):
+        // best 210 g/kWh at 1800 rpm / 80 % load, rated 230–235 at 2600 / 100 %.
+        let e = engine();
+        let within = |got: f64, want: f64| (got / want - 1.0).abs() <= 0.05;
+        let best = bsfc_at(&e, 1800.0, 0.8);
+        assert!(within(best, 210.0), "{best}");
+        let rated = bsfc_at(&e, 2600.0, 1.0);
+        assert!((230.0..=235.0).contains(&rated), "{rated}");
+        // Out-of-sample checks: the rest of the best band (1600–1900 rpm, 70–90 % load) and the
+        // 25 % load band 260–290 g/kWh in the working range of the schedule.
+        for n in [1600.0, 1700.0, 1800.0, 1900.0] {
+            for load in [0.7, 0.8, 0.9] {
+                let b = bsfc_at(&e, n, load);
+                assert!(within(b, 210.0), "{n} rpm {load}: {b}");
+            }
+        }
+        for n in [1600.0, 1800.0, 2000.0] {
+            let b = bsfc_at(&e, n, 0.25);
+            assert!(
+                (260.0 * 0.95..=290.0 * 1.05).contains(&b),
+                "{n} rpm 25 %: {b}"
+            );
+        }
+        // BSFC rises away from the best island in load and speed.
+        assert!(bsfc_at(&e, 1800.0, 0.25) > best && bsfc_at(&e, 2600.0, 0.8) > best);
+        assert!(e.bsfc_g_per_kwh(rpm_to_radps(1800.0), 0.0).is_none());
+        assert!(e.bsfc_g_per_kwh(rpm_to_radps(1800.0), -10.0).is_none());
+    }
+
+    #[test]
+    fn fuel_is_never_negative_and_energy_audit_closes() {
+        let e = engine();
+        for i in 0..=60 {
+            let w = rpm_to_radps(50.0 * i as f64);
+            for j in 0..=10 {
+                let th = j as f64 / 10.0;
+                let t = e.torque(w, th);
+                let mdot = e.fuel_rate_kgps(w, &t);
+                assert!(mdot >= 0.0 && mdot.is_finite(), "{w} {th}");
+                assert_eq!(mdot > 0.0, t.fuelled && w > 0.0);
+                // indicated = gross + friction; gross = net + fan + accessories
+                assert!((t.indicated_nm - (t.gross_nm + t.friction_nm)).abs() < 1e-9);
+                assert!((t.gross_nm - (t.net_nm + t.fan_nm + t.accessory_nm)).abs() < 1e-9);
+                // fuel energy × indicated efficiency = indicated work (per second)
+                let p_ind = t.indicated_nm * w;
+                let lhs = mdot * e.lhv_j_per_kg() * e.indicated_efficiency(w);
+                assert!(
+                    (lhs - p_ind).abs() <= 1e-9 * p_ind.max(1.0),
+                    "{lhs} {p_ind}"
+                );
+                assert!(t.indicated_nm >= 0.0 && t.indicated_nm <= e.indicated_full_load_nm(w));
+            }
+        }
+        let t = e.torque(-5.0, 0.5);
+        assert_eq!(e.fuel_rate_kgps(-5.0, &t), 0.0);
+        let t = e.torque(f64::NAN, f64::NAN);
+        assert!(t.net_nm.is_finite());
+    }
+
+    #[test]
+    fn fan_and_accessories_take_10_to_15_percent_at_rated() {
+        // TVE §5.4: fan and accessories 10–15 % of gross power at rated speed.
+        let e = engine();
+        let w = e.rated_speed_radps();
+        let t = e.torque(w, 1.0);
+        let share = (t.fan_nm + t.accessory_nm) / t.gross_nm;
+        assert!((0.10..=0.15).contains(&share), "{share}");
+        // fan power ∝ n³
+        let p = |n: f64| e.fan_torque_nm(rpm_to_radps(n)) * rpm_to_radps(n);
+        assert!((p(2600.0) / p(1300.0) - 8.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn inertia_is_engine_plus_transmission_input() {
+        let e = engine();
+        assert!((e.total_inertia_kgm2() - 3.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn invalid_specs_name_the_key() {
+        let mut s = spec();
+        s.inertia_kgm2 = -1.0;
+        assert!(err_text(&s).contains("engine.inertia_kgm2"));
+
+        let mut s = spec();
+        s.full_load.speed_rpm[3] = s.full_load.speed_rpm[2];
+        assert!(err_text(&s).contains("engine.full_load.speed_rpm"));
+
+        let mut s = spec();
+        s.full_load.torque_nm.pop();
+        assert!(err_text(&s).contains("engine.full_load.torque_nm"));
+
+        let mut s = spec();
+        *s.full_load.torque_nm.last_mut().unwrap() = 5.0;
+        assert!(err_text(&s).contains("engine.full_load.torque_nm"));
+
+        let mut s = spec();
+        s.schedule.fuelling_fraction[2] = 1.2;
+        assert!(err_text(&s).contains("engine.schedule.fuelling_fraction"));
+
+        let mut s = spec();
+        s.schedule.speed_rpm.swap(1, 2);
+        assert!(err_text(&s).contains("engine.schedule.speed_rpm"));
+
+        let mut s = spec();
+        s.rated_rpm = 3000.0;
+        assert!(err_text(&s).contains("engine.rated_rpm"));
+
+        let mut s = spec();
+        s.fuel.curvature = 1.0;
+        assert!(err_text(&s).contains("engine.fuel.curvature"));
+
+        let mut s = spec();
+        s.fuel.eta_peak = 1.0;
+        assert!(err_text(&s).contains("engine.fuel.eta_peak"));
+    }
+}

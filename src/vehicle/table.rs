@@ -1,0 +1,78 @@
+//! A one-dimensional lookup table with linear interpolation, for engine maps and schedules.
+//!
+//! Built once from validated spec data (it owns two `Vec`s); evaluating it is a binary search and
+//! one multiply-add, with no allocation. Outside the breakpoint range the end values are held
+//! (no extrapolation), so a table never invents values the spec did not give.
+
+/// Piecewise-linear `y(x)` through strictly increasing breakpoints `x`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table1 {
+    x: Vec<f64>,
+    y: Vec<f64>,
+}
+
+impl Table1 {
+    /// A table through `(x[i], y[i])`. `None` unless both have the same length (at least 2), every
+    /// value is finite and `x` is strictly increasing. Specs check this first and name the key;
+    /// `None` here means a caller skipped that check.
+    pub fn new(x: Vec<f64>, y: Vec<f64>) -> Option<Self> {
+        let ok = x.len() >= 2
+            && x.len() == y.len()
+            && x.iter().chain(y.iter()).all(|v| v.is_finite())
+            && x.windows(2).all(|w| w[1] > w[0]);
+        ok.then_some(Self { x, y })
+    }
+
+    /// `y` at `x`: linear between breakpoints, the end value held outside them. A NaN `x` gives
+    /// the first value (the search finds no breakpoint below it), never a panic.
+    #[inline]
+    pub fn eval(&self, x: f64) -> f64 {
+        let n = self.x.len();
+        let i = self.x.partition_point(|&xi| xi <= x);
+        if i == 0 {
+            self.y[0]
+        } else if i >= n {
+            self.y[n - 1]
+        } else {
+            let (x0, x1) = (self.x[i - 1], self.x[i]);
+            let (y0, y1) = (self.y[i - 1], self.y[i]);
+            y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+        }
+    }
+
+    /// The breakpoints.
+    pub fn xs(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// The values at the breakpoints.
+    pub fn ys(&self) -> &[f64] {
+        &self.y
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolates_and_holds_the_ends() {
+        let t = Table1::new(vec![0.0, 1.0, 3.0], vec![10.0, 20.0, 0.0]).unwrap();
+        assert_eq!(t.eval(0.0), 10.0);
+        assert_eq!(t.eval(0.5), 15.0);
+        assert_eq!(t.eval(1.0), 20.0);
+        assert_eq!(t.eval(2.0), 10.0);
+        assert_eq!(t.eval(3.0), 0.0);
+        assert_eq!(t.eval(-5.0), 10.0);
+        assert_eq!(t.eval(9.0), 0.0);
+        assert_eq!(t.eval(f64::NAN), 10.0);
+    }
+
+    #[test]
+    fn rejects_bad_breakpoints() {
+        assert!(Table1::new(vec![0.0], vec![1.0]).is_none());
+        assert!(Table1::new(vec![0.0, 0.0], vec![1.0, 2.0]).is_none());
+        assert!(Table1::new(vec![0.0, 1.0], vec![1.0]).is_none());
+        assert!(Table1::new(vec![0.0, f64::NAN], vec![1.0, 2.0]).is_none());
+    }
+}
