@@ -1,5 +1,6 @@
 //! The plant, one file per subsystem.
 
+pub mod drivetrain;
 pub mod engine;
 pub mod parts_spec;
 pub mod resistance;
