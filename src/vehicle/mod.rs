@@ -2,6 +2,7 @@
 
 pub mod drivetrain;
 pub mod engine;
+pub mod model;
 pub mod parts_spec;
 pub mod resistance;
 pub mod steering;
@@ -26,6 +27,8 @@ pub const BRADLEY_M2A2_NAME: &str = "<embedded vehicles/bradley-m2a2.toml>";
 pub struct RunningGearSpec {
     /// Sprocket pitch radius, m.
     pub sprocket_radius_m: f64,
+    /// Sprocket, track and road-wheel inertia per side, lumped at the sprocket, kg·m².
+    pub sprocket_inertia_kgm2: f64,
 }
 
 /// The parts of a vehicle file the transmission needs; other tables are ignored here.
@@ -41,9 +44,12 @@ impl TransmissionFile {
     /// Parses and builds the transmission of a vehicle file.
     pub fn load(file: &str, text: &str) -> Result<(Self, Transmission), SpecError> {
         let f: TransmissionFile = parse_toml(file, text)?;
-        Checker::new(file)
-            .sub("running_gear")
-            .positive("sprocket_radius_m", f.running_gear.sprocket_radius_m)?;
+        let rc = Checker::new(file).sub("running_gear");
+        rc.positive("sprocket_radius_m", f.running_gear.sprocket_radius_m)?;
+        rc.non_negative(
+            "sprocket_inertia_kgm2",
+            f.running_gear.sprocket_inertia_kgm2,
+        )?;
         let t = Transmission::from_spec(&f.transmission, file)?;
         Ok((f, t))
     }

@@ -15,6 +15,7 @@ pub mod kinematics;
 pub mod losses;
 pub mod network;
 pub mod range_map;
+pub mod ratio_control;
 pub mod report;
 pub mod spec;
 pub mod torque;

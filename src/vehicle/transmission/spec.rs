@@ -175,6 +175,13 @@ pub struct ControlSpec {
     /// In the hydrostatic range, the yoke's full-scale differential stroke blends from
     /// `pivot_full_stroke` at zero mean stroke to `yoke_full_stroke` at this mean stroke.
     pub pivot_blend_stroke: f64,
+    /// Time constant of the ratio loop that holds the engine on its command schedule, s: the
+    /// relative ratio rate is the relative engine-speed error divided by this.
+    pub ratio_time_constant_s: f64,
+    /// Ratio offset that lets the ratio loop start from rest (sprocket/engine speed ratio).
+    pub ratio_start_bias: f64,
+    /// Time constant of the stroke servos, s.
+    pub stroke_servo_time_constant_s: f64,
 }
 
 /// The whole transmission description.

@@ -1,0 +1,289 @@
+//! One evaluation of the plant: from the state, the controls and the ground under the vehicle to
+//! the state derivatives and every signal of the step.
+//!
+//! Order of evaluation (the synchronize half of Chrono's synchronize/advance split):
+//! engine torque on its command schedule -> transmission controller (range, strokes, rates) ->
+//! ratios `G`, `G'` -> hull speed and yaw rate from the sprockets (Merritt kinematics) ->
+//! resistances and the Merritt moment -> simultaneous accelerations ([`DrivetrainParams::solve`])
+//! with the transmission loss torque -> transmission torque solve and losses at the new sprocket
+//! torques -> accelerations again with those losses (one fixed-point pass: the loss depends on
+//! the torques it changes only weakly).
+
+use crate::units::G;
+use crate::vehicle::drivetrain::{DrivetrainInput, DrivetrainParams, DrivetrainSolution};
+use crate::vehicle::model::Vehicle;
+use crate::vehicle::resistance::{Grade, Resistance};
+use crate::vehicle::steering::{TurnInput, TurnResistance};
+use crate::vehicle::surface::Surface;
+use crate::vehicle::transmission::controller::StrokeLimit;
+use crate::vehicle::transmission::ratio_control::{ControllerState, RatioController};
+use crate::vehicle::transmission::OperatingPoint;
+use drivers::Controls;
+
+use super::state::{idx, PlantState, N_STATES};
+
+/// Service brake and rolling resistance reverse sign over this much sprocket speed (rad/s) or
+/// hull speed (m/s): a smooth stand-in for Coulomb friction at rest, so an explicit integrator
+/// needs no event handling. 0.5 rad/s of sprocket is 0.14 m/s of track.
+pub const REVERSAL_SMOOTHING: f64 = 0.5;
+
+/// The ground under the vehicle at this instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ground {
+    /// Grade in the driving direction.
+    pub grade: Grade,
+    /// Surface.
+    pub surface: Surface,
+}
+
+/// Every signal of one step (SI), for recording and audits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepSignals {
+    /// Throttle, brake, yoke as applied.
+    pub controls: Controls,
+    /// Transmission range index.
+    pub range: usize,
+    /// HSU strokes.
+    pub stroke: [f64; 2],
+    /// Stroke rates, 1/s.
+    pub stroke_rate: [f64; 2],
+    /// Allocation limit flag (0 none, 1 speed yielded, 2 steering yielded).
+    pub stroke_limit: u8,
+    /// True when the range changed this step.
+    pub shifted: bool,
+    /// Scheduled engine speed, rad/s.
+    pub engine_cmd_radps: f64,
+    /// Engine speed, rad/s.
+    pub engine_radps: f64,
+    /// Gross, net, friction, fan+accessory and indicated engine torque, N·m.
+    pub engine_gross_nm: f64,
+    /// Net torque to the transmission, N·m.
+    pub engine_net_nm: f64,
+    /// Friction torque, N·m.
+    pub engine_friction_nm: f64,
+    /// Fan plus accessory torque, N·m.
+    pub engine_aux_nm: f64,
+    /// Indicated torque, N·m.
+    pub engine_indicated_nm: f64,
+    /// Fuel mass rate, kg/s.
+    pub fuel_kgps: f64,
+    /// Fuel power (mass rate x heating value), W.
+    pub fuel_power_w: f64,
+    /// Transmission operating point (ratios, pressures, losses).
+    pub op: OperatingPoint,
+    /// Sprocket speeds, rad/s.
+    pub sprocket_radps: [f64; 2],
+    /// Sprocket torques, N·m.
+    pub sprocket_nm: [f64; 2],
+    /// Track tractive forces, N.
+    pub track_force_n: [f64; 2],
+    /// Brake torques, N·m.
+    pub brake_nm: [f64; 2],
+    /// Adhesion exceeded on either track.
+    pub adhesion_exceeded: bool,
+    /// Adhesion margins (left, right), N.
+    pub adhesion_margin_n: [f64; 2],
+    /// Resistances: rolling, grade, aero, centrifugal (longitudinal, shifted centre), N.
+    pub rolling_n: f64,
+    /// Grade force, N.
+    pub grade_n: f64,
+    /// Aerodynamic drag, N.
+    pub aero_n: f64,
+    /// Longitudinal drag of the shifted centre of rotation, N.
+    pub centrifugal_n: f64,
+    /// The Merritt turn evaluation.
+    pub turn: TurnResistance,
+    /// Track slip power of the effective tread, W.
+    pub slip_w: f64,
+    /// Hull speed and yaw rate.
+    pub speed_mps: f64,
+    /// Yaw rate, rad/s.
+    pub yaw_rate_radps: f64,
+    /// Lateral (sideslip) velocity of the CG, m/s.
+    pub lateral_mps: f64,
+    /// Accelerations.
+    pub solution: DrivetrainSolution,
+}
+
+/// What the plant needs each step besides the state.
+pub struct Plant<'v> {
+    /// The vehicle.
+    pub vehicle: &'v Vehicle,
+    /// Its transmission controller.
+    pub controller: RatioController,
+}
+
+impl<'v> Plant<'v> {
+    /// A plant for `vehicle`.
+    pub fn new(vehicle: &'v Vehicle) -> Self {
+        Self {
+            vehicle,
+            controller: RatioController::new(&vehicle.transmission.control, &vehicle.schedule),
+        }
+    }
+
+    /// Evaluates the plant: updates the controller state `ctl` (sample and hold over `dt`),
+    /// writes the state derivatives into `deriv` and returns the step's signals. `None` when the
+    /// transmission has no solution at the commanded strokes (a modelling error).
+    #[inline]
+    pub fn evaluate(
+        &self,
+        x: &PlantState,
+        ctl: &mut ControllerState,
+        controls: Controls,
+        ground: Ground,
+        dt: f64,
+        deriv: &mut [f64; N_STATES],
+    ) -> Option<StepSignals> {
+        let v = self.vehicle;
+        let controls = controls.clamped();
+        let w = x.y[idx::ENGINE];
+        let eng = v.engine.torque(w, controls.throttle);
+        let w_cmd = v.engine.scheduled_speed_radps(controls.throttle);
+        let out = self
+            .controller
+            .update(&v.schedule, ctl, w, w_cmd, controls.steer, dt);
+        let t = &v.transmission;
+        let dp: &DrivetrainParams = &v.drivetrain;
+        let r = dp.sprocket_radius_m;
+        // Kinematics from the strokes (a first evaluation with zero torque gives the ratios).
+        let q = t.ratios(out.range, out.e)?;
+        let fd = t.final_drive_ratio;
+        let ratio = [q.output[0] / fd, q.output[1] / fd];
+        let ratio_rate = [
+            (q.doutput_de[0][0] * out.e_rate[0] + q.doutput_de[0][1] * out.e_rate[1]) / fd,
+            (q.doutput_de[1][0] * out.e_rate[0] + q.doutput_de[1][1] * out.e_rate[1]) / fd,
+        ];
+        let s = [ratio[0] * w, ratio[1] * w];
+        let speed = 0.5 * r * (s[0] + s[1]);
+        let yaw_rate = r * (s[1] - s[0]) / dp.effective_tread_m;
+        // Resistances and the Merritt moment.
+        let m = v.hull.mass_kg;
+        let c_rr = v.resistance.c_rr_pct(speed, &ground.surface);
+        let turn = v.steering.turn(&TurnInput {
+            mass_kg: m,
+            cos_grade: ground.grade.cos,
+            mu: ground.surface.mu_lateral,
+            c_rr_pct: c_rr,
+            speed_mps: speed,
+            yaw_rate_radps: yaw_rate,
+        });
+        let dir = (speed / REVERSAL_SMOOTHING).tanh();
+        let rolling = v
+            .resistance
+            .rolling_force_n(m, speed, ground.grade, &ground.surface)
+            * dir;
+        let grade_n = Resistance::grade_force_n(m, ground.grade);
+        let aero = v.resistance.aero_force_n(speed);
+        let centrifugal = turn.longitudinal_drag_n * dir;
+        let brake_max = controls.brake * v.hull.brake_torque_max_nm;
+        let brake = [
+            brake_max * (s[0] / REVERSAL_SMOOTHING).tanh(),
+            brake_max * (s[1] / REVERSAL_SMOOTHING).tanh(),
+        ];
+        let mut input = DrivetrainInput {
+            engine_speed_radps: w,
+            engine_torque_nm: eng.net_nm,
+            loss_torque_nm: x.loss_torque_nm,
+            ratio,
+            ratio_rate,
+            resistance_n: rolling + grade_n + aero + centrifugal,
+            yaw_moment_nm: turn.yaw_moment_nm,
+            brake_torque_nm: brake,
+        };
+        let first = dp.solve(&input);
+        let op = t.evaluate(out.range, w, out.e, first.sprocket_torque_nm)?;
+        input.loss_torque_nm = op.input_torque_nm - op.ideal.input_nm;
+        let sol = dp.solve(&input);
+        // Derivatives.
+        let lateral = -yaw_rate * turn.dy_m;
+        let (sin_h, cos_h) = x.y[idx::HEADING].sin_cos();
+        let fuel = v.engine.fuel_rate_kgps(w, &eng);
+        let fuel_power = fuel * v.engine.lhv_j_per_kg();
+        let [fl, fr] = sol.track_force_n;
+        let slip = fl * r * s[0] + fr * r * s[1]
+            - (fl + fr) * speed
+            - (fr - fl) * 0.5 * dp.tread_m * yaw_rate;
+        deriv[idx::ENGINE] = sol.engine_accel_radps2;
+        deriv[idx::X] = speed * cos_h - lateral * sin_h;
+        deriv[idx::Y] = speed * sin_h + lateral * cos_h;
+        deriv[idx::HEADING] = yaw_rate;
+        deriv[idx::DISTANCE] = speed;
+        deriv[idx::FUEL] = fuel;
+        deriv[idx::E_FUEL] = fuel_power;
+        deriv[idx::E_INDICATED] = eng.indicated_nm * w;
+        deriv[idx::E_FRICTION] = eng.friction_nm * w;
+        deriv[idx::E_AUX] = (eng.fan_nm + eng.accessory_nm) * w;
+        deriv[idx::E_TRANSMISSION] = input.loss_torque_nm * w;
+        deriv[idx::E_ROLLING] = rolling * speed;
+        deriv[idx::E_GRADE] = grade_n * speed;
+        deriv[idx::E_AERO] = aero * speed;
+        deriv[idx::E_CENTRIFUGAL] = centrifugal * speed;
+        deriv[idx::E_STEER] = -turn.yaw_moment_nm * yaw_rate;
+        deriv[idx::E_SLIP] = slip;
+        deriv[idx::E_BRAKE] = brake[0] * s[0] + brake[1] * s[1];
+        let adhesion = crate::vehicle::steering::Steering::adhesion(
+            &crate::vehicle::steering::SprocketForces {
+                left_n: fl,
+                right_n: fr,
+            },
+            &turn,
+            ground.surface.mu_adhesion,
+        );
+        Some(StepSignals {
+            controls,
+            range: out.range,
+            stroke: out.e,
+            stroke_rate: out.e_rate,
+            stroke_limit: match out.limit {
+                StrokeLimit::None => 0,
+                StrokeLimit::SpeedYielded => 1,
+                StrokeLimit::SteeringYielded => 2,
+            },
+            shifted: out.shifted,
+            engine_cmd_radps: w_cmd,
+            engine_radps: w,
+            engine_gross_nm: eng.gross_nm,
+            engine_net_nm: eng.net_nm,
+            engine_friction_nm: eng.friction_nm,
+            engine_aux_nm: eng.fan_nm + eng.accessory_nm,
+            engine_indicated_nm: eng.indicated_nm,
+            fuel_kgps: fuel,
+            fuel_power_w: fuel_power,
+            op,
+            sprocket_radps: s,
+            sprocket_nm: sol.sprocket_torque_nm,
+            track_force_n: sol.track_force_n,
+            brake_nm: brake,
+            adhesion_exceeded: adhesion.left_exceeded || adhesion.right_exceeded,
+            adhesion_margin_n: [adhesion.margin_left_n, adhesion.margin_right_n],
+            rolling_n: rolling,
+            grade_n,
+            aero_n: aero,
+            centrifugal_n: centrifugal,
+            turn,
+            slip_w: slip,
+            speed_mps: speed,
+            yaw_rate_radps: yaw_rate,
+            lateral_mps: lateral,
+            solution: sol,
+        })
+    }
+
+    /// Kinetic energy of the whole vehicle at engine speed `w` with sprocket ratios `ratio`:
+    /// engine and transmission input, sprockets and tracks, hull translation and yaw, J.
+    pub fn kinetic_energy_j(&self, w: f64, ratio: [f64; 2]) -> f64 {
+        let dp = &self.vehicle.drivetrain;
+        let s = [ratio[0] * w, ratio[1] * w];
+        let r = dp.sprocket_radius_m;
+        let v = 0.5 * r * (s[0] + s[1]);
+        let om = r * (s[1] - s[0]) / dp.effective_tread_m;
+        0.5 * dp.engine_inertia_kgm2 * w * w
+            + 0.5 * dp.sprocket_inertia_kgm2 * (s[0] * s[0] + s[1] * s[1])
+            + 0.5 * dp.mass_kg * v * v
+            + 0.5 * dp.yaw_inertia_kgm2 * om * om
+    }
+}
+
+/// Standard gravity re-exported for the runners' feasibility checks.
+pub const GRAVITY: f64 = G;

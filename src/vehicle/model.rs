@@ -1,0 +1,148 @@
+//! The whole vehicle: every subsystem built from one vehicle file and checked on load.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+
+use super::drivetrain::DrivetrainParams;
+use super::engine::Engine;
+use super::parts_spec::PlantPartsSpec;
+use super::resistance::Resistance;
+use super::steering::Steering;
+use super::surface::Surface;
+use super::transmission::controller::RangeSchedule;
+use super::transmission::Transmission;
+use super::{TransmissionFile, BRADLEY_M2A2_NAME, BRADLEY_M2A2_TOML};
+use crate::validate::{parse_toml, Checker, SpecError};
+
+/// `[hull]`: the planar body.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HullSpec {
+    /// Vehicle mass, kg.
+    pub mass_kg: f64,
+    /// Yaw inertia about the centre of gravity, kg·m².
+    pub yaw_inertia_kgm2: f64,
+    /// Largest service-brake torque per sprocket, N·m.
+    pub brake_torque_max_nm: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+struct CoreSpec {
+    name: String,
+    hull: HullSpec,
+}
+
+/// A built vehicle, ready to simulate.
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    /// Display name.
+    pub name: String,
+    /// The file it came from (for errors and reports).
+    pub file: String,
+    /// Engine.
+    pub engine: Engine,
+    /// Transmission.
+    pub transmission: Transmission,
+    /// Ratio coordinate, range selection and stroke allocation.
+    pub schedule: RangeSchedule,
+    /// Merritt steering.
+    pub steering: Steering,
+    /// Rolling, grade and aerodynamic resistance.
+    pub resistance: Resistance,
+    /// Surfaces by name.
+    pub surfaces: BTreeMap<String, Surface>,
+    /// Name of the default surface.
+    pub default_surface: String,
+    /// Hull constants.
+    pub hull: HullSpec,
+    /// Drivetrain inertias and geometry.
+    pub drivetrain: DrivetrainParams,
+}
+
+impl Vehicle {
+    /// Parses, checks and builds every subsystem of vehicle file `file` with contents `text`.
+    pub fn load(file: &str, text: &str) -> Result<Self, SpecError> {
+        let core: CoreSpec = parse_toml(file, text)?;
+        let c = Checker::new(file);
+        let hc = c.sub("hull");
+        hc.positive("mass_kg", core.hull.mass_kg)?;
+        hc.positive("yaw_inertia_kgm2", core.hull.yaw_inertia_kgm2)?;
+        hc.non_negative("brake_torque_max_nm", core.hull.brake_torque_max_nm)?;
+        let (tf, transmission) = TransmissionFile::load(file, text)?;
+        let parts = PlantPartsSpec::from_toml(file, text)?;
+        let engine = Engine::from_spec(&parts.engine, &c.sub("engine"))?;
+        let steering = Steering::from_spec(&parts.steering, &c.sub("steering"))?;
+        let resistance = Resistance::from_spec(&parts.resistance, &c.sub("resistance"))?;
+        let schedule = RangeSchedule::new(&transmission);
+        let drivetrain = DrivetrainParams {
+            engine_inertia_kgm2: engine.total_inertia_kgm2(),
+            sprocket_inertia_kgm2: tf.running_gear.sprocket_inertia_kgm2,
+            mass_kg: core.hull.mass_kg,
+            yaw_inertia_kgm2: core.hull.yaw_inertia_kgm2,
+            sprocket_radius_m: tf.running_gear.sprocket_radius_m,
+            tread_m: steering.tread_m(),
+            effective_tread_m: steering.effective_tread_m(),
+        };
+        Ok(Self {
+            name: core.name,
+            file: file.to_string(),
+            engine,
+            transmission,
+            schedule,
+            steering,
+            resistance,
+            default_surface: parts.resistance.surface.clone(),
+            surfaces: parts.surfaces,
+            hull: core.hull,
+            drivetrain,
+        })
+    }
+
+    /// The embedded M2A2 Bradley.
+    pub fn bradley() -> Result<Self, SpecError> {
+        Self::load(BRADLEY_M2A2_NAME, BRADLEY_M2A2_TOML)
+    }
+
+    /// The surface called `name`, or an error listing the known ones.
+    pub fn surface(&self, name: &str) -> Result<Surface, SpecError> {
+        self.surfaces.get(name).copied().ok_or_else(|| {
+            Checker::new(&self.file).error(
+                "surfaces",
+                format!(
+                    "unknown surface `{name}`; known surfaces: {}",
+                    self.surfaces.keys().cloned().collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })
+    }
+
+    /// Sprocket pitch radius, m.
+    pub fn sprocket_radius_m(&self) -> f64 {
+        self.drivetrain.sprocket_radius_m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_embedded_bradley_builds() {
+        let v = Vehicle::bradley().unwrap();
+        assert_eq!(v.hull.mass_kg, 30100.0);
+        assert!(v.surfaces.contains_key(&v.default_surface));
+        assert!(v
+            .surface("no-such")
+            .unwrap_err()
+            .to_string()
+            .contains("secondary_road"));
+    }
+
+    #[test]
+    fn a_bad_hull_value_names_its_key() {
+        let text = BRADLEY_M2A2_TOML.replacen("mass_kg = 30100.0", "mass_kg = -1.0", 1);
+        let e = Vehicle::load("v.toml", &text).unwrap_err().to_string();
+        assert!(e.contains("v.toml") && e.contains("hull.mass_kg"), "{e}");
+    }
+}
