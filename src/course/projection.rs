@@ -1,0 +1,201 @@
+//! Interpolation along the centreline and projection of a pose onto it.
+//!
+//! The centreline is the polyline through the samples: between two samples position, elevation,
+//! curvature and grade are interpolated linearly and the heading along the shorter arc. At the
+//! 1 m spacing the chord lies within `ds^2 / (8 R)` of the true arc: 3 mm at R = 42 m, so the
+//! polyline is the path to well within a driver's tolerance, and projection and `point_at`
+//! agree exactly (the foot of a projection is `point_at(station)`).
+
+use super::samples::Samples;
+use drivers::path::{wrap_angle, PathPoint, Projection};
+
+/// Half-width of the local projection search around the hint, in segments. A vehicle moves less
+/// than a metre per step (18 m/s at 10 ms is 0.18 m), so the true station is within a few
+/// segments of last step's; 8 leaves room for a hint a few steps old.
+pub const PROJECT_WINDOW_SEGMENTS: usize = 8;
+
+/// How many times the local window may slide when the best segment lies on its edge (the pose
+/// moved further than the window since the hint). After that the local answer stands; the cost
+/// stays bounded by `(2 * PROJECT_WINDOW_SEGMENTS + 1) * (1 + PROJECT_MAX_SLIDES)` segments.
+pub const PROJECT_MAX_SLIDES: usize = 4;
+
+/// The closest point of segment `j` (samples `j`, `j + 1`) to `(px, py)`: `(t, dist^2)`.
+#[inline]
+fn closest_on_segment(s: &Samples, j: usize, px: f64, py: f64) -> (f64, f64) {
+    let (ax, ay) = (s.x_m[j], s.y_m[j]);
+    let (dx, dy) = (s.x_m[j + 1] - ax, s.y_m[j + 1] - ay);
+    let l2 = dx * dx + dy * dy;
+    let t = if l2 > 0.0 {
+        (((px - ax) * dx + (py - ay) * dy) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (fx, fy) = (ax + t * dx - px, ay + t * dy - py);
+    (t, fx * fx + fy * fy)
+}
+
+/// Station (wrapped on a loop, clamped on an open course) to `(segment, fraction)`.
+#[inline]
+fn locate(s: &Samples, station_m: f64) -> (usize, f64) {
+    let n = s.intervals();
+    let len = s.length_m();
+    let st = if s.closed {
+        station_m.rem_euclid(len)
+    } else {
+        station_m.clamp(0.0, len)
+    };
+    let f = st / s.spacing_m;
+    let j = (f.floor() as usize).min(n - 1);
+    (j, (f - j as f64).clamp(0.0, 1.0))
+}
+
+/// The interpolated centreline point at `station_m`.
+pub(crate) fn point_at(s: &Samples, station_m: f64) -> PathPoint {
+    let (j, t) = locate(s, station_m);
+    let lerp = |v: &[f64]| v[j] + t * (v[j + 1] - v[j]);
+    let h0 = s.heading_rad[j];
+    PathPoint {
+        station_m: (j as f64 + t) * s.spacing_m,
+        x_m: lerp(&s.x_m),
+        y_m: lerp(&s.y_m),
+        z_m: lerp(&s.z_m),
+        heading_rad: wrap_angle(h0 + t * wrap_angle(s.heading_rad[j + 1] - h0)),
+        curvature_per_m: lerp(&s.curvature_per_m),
+        grade: lerp(&s.grade),
+    }
+}
+
+/// Segment index `base + offset` wrapped on a loop or clamped to `0..n` on an open course.
+#[inline]
+fn seg_index(s: &Samples, base: i64, offset: i64) -> usize {
+    let n = s.intervals() as i64;
+    let j = base + offset;
+    if s.closed {
+        j.rem_euclid(n) as usize
+    } else {
+        j.clamp(0, n - 1) as usize
+    }
+}
+
+/// Projects `(x, y, heading)` onto the centreline. Returns the projection and the number of
+/// segments examined (the cost: bounded with a hint, the whole path without one).
+pub(crate) fn project(
+    s: &Samples,
+    x_m: f64,
+    y_m: f64,
+    heading_rad: f64,
+    hint_station_m: Option<f64>,
+) -> (Projection, usize) {
+    let n = s.intervals();
+    let mut examined = 0usize;
+    let (mut best_j, mut best_t, mut best_d2) = (0usize, 0.0, f64::INFINITY);
+    match hint_station_m.filter(|h| h.is_finite()) {
+        None => {
+            for j in 0..n {
+                let (t, d2) = closest_on_segment(s, j, x_m, y_m);
+                examined += 1;
+                if d2 < best_d2 {
+                    (best_j, best_t, best_d2) = (j, t, d2);
+                }
+            }
+        }
+        Some(hint) => {
+            let w = PROJECT_WINDOW_SEGMENTS as i64;
+            let mut centre = locate(s, hint).0 as i64;
+            for _ in 0..=PROJECT_MAX_SLIDES {
+                let mut edge_hit = false;
+                for off in -w..=w {
+                    let j = seg_index(s, centre, off);
+                    let (t, d2) = closest_on_segment(s, j, x_m, y_m);
+                    examined += 1;
+                    if d2 < best_d2 {
+                        (best_j, best_t, best_d2) = (j, t, d2);
+                        edge_hit = off.abs() == w;
+                    }
+                }
+                // An open course's ends are real ends, not window edges.
+                let at_course_end = !s.closed && (best_j == 0 || best_j == n - 1);
+                if !edge_hit || at_course_end {
+                    break;
+                }
+                centre = best_j as i64;
+            }
+        }
+    }
+    let station = (best_j as f64 + best_t) * s.spacing_m;
+    let point = point_at(s, station);
+    let (dx, dy) = (x_m - point.x_m, y_m - point.y_m);
+    let (sx, sy) = (
+        s.x_m[best_j + 1] - s.x_m[best_j],
+        s.y_m[best_j + 1] - s.y_m[best_j],
+    );
+    let cross = (sx * dy - sy * dx) / sx.hypot(sy).max(f64::MIN_POSITIVE);
+    // Inside a segment the offset is perpendicular to it and `cross` is the signed distance; at
+    // a clamped end (or a convex corner) keep the true distance with the side from `cross`.
+    let lateral = if best_t > 0.0 && best_t < 1.0 {
+        cross
+    } else {
+        dx.hypot(dy).copysign(cross)
+    };
+    let station_m = if s.closed && station >= s.length_m() {
+        station - s.length_m()
+    } else {
+        station
+    };
+    (
+        Projection {
+            station_m,
+            lateral_m: lateral,
+            heading_error_rad: wrap_angle(heading_rad - point.heading_rad),
+            point,
+        },
+        examined,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// Circle of radius 20 m, counter-clockwise, centre (0, 20), start at the origin heading east.
+    fn circle() -> Samples {
+        let r = 20.0;
+        let len = 2.0 * PI * r;
+        let n = len.ceil() as usize;
+        let ds = len / n as f64;
+        let mut s = Samples::with_intervals(true, n, ds);
+        for k in 0..=n {
+            let a = k as f64 * ds / r;
+            s.push(r * a.sin(), r - r * a.cos(), 0.0, a, 1.0 / r, 0.0);
+        }
+        s.close_seam();
+        s
+    }
+
+    #[test]
+    fn inside_the_circle_is_left_and_wraps_at_the_seam() {
+        let s = circle();
+        // A point 1 m inside the circle just before the seam, heading east.
+        let a: f64 = -0.5 / 20.0;
+        let (x, y) = (19.0 * a.sin(), 20.0 - 19.0 * a.cos());
+        let (p, cost) = project(&s, x, y, 0.0, Some(0.3));
+        assert!((p.lateral_m - 1.0).abs() < 0.01, "{p:?}");
+        assert!((p.station_m - (s.length_m() - 0.5)).abs() < 0.05, "{p:?}");
+        assert!(p.heading_error_rad.abs() < 0.05);
+        assert!(cost <= 2 * PROJECT_WINDOW_SEGMENTS + 1);
+        let (g, gcost) = project(&s, x, y, 0.0, None);
+        assert_eq!(gcost, s.intervals());
+        assert!((g.station_m - p.station_m).abs() < 1e-9);
+    }
+
+    #[test]
+    fn point_at_wraps_and_interpolates_heading_across_pi() {
+        let s = circle();
+        let half = s.length_m() / 2.0;
+        let p = point_at(&s, half);
+        assert!((p.heading_rad.abs() - PI).abs() < 0.01, "{p:?}");
+        let q = point_at(&s, half + s.length_m());
+        assert!((q.x_m - p.x_m).abs() < 1e-9 && (q.y_m - p.y_m).abs() < 1e-9);
+    }
+}
