@@ -113,6 +113,18 @@ fn leading_comments(text: &str) -> Vec<String> {
     out
 }
 
+/// The first XML syntax error in `text`: (line, message). The `gpx` crate reports a broken
+/// document only as a missing tag, so the XML is re-read with `xml-rs` to say where it breaks.
+fn xml_error_at(text: &str) -> Option<(u64, String)> {
+    use xml::common::Position;
+    for ev in xml::EventReader::new(text.as_bytes()) {
+        if let Err(e) = ev {
+            return Some((e.position().row + 1, e.msg().to_string()));
+        }
+    }
+    None
+}
+
 /// Reads GPX `text` from `file` (named in errors) into a [`Track`] in local ENU metres.
 pub fn read_gpx(file: &str, text: &str) -> Result<Track, CourseError> {
     let tags = trkpt_tags(text);
@@ -120,6 +132,13 @@ pub fn read_gpx(file: &str, text: &str) -> Result<Track, CourseError> {
         return Err(e);
     }
     let gpx = gpx::read(text.as_bytes()).map_err(|e| {
+        if let Some((line, msg)) = xml_error_at(text) {
+            return CourseError::Gpx {
+                file: file.to_string(),
+                at: Some(PointRef::Line(line)),
+                message: format!("malformed XML: {msg}"),
+            };
+        }
         let mut message = e.to_string();
         let mut src = std::error::Error::source(&e);
         while let Some(s) = src {

@@ -37,7 +37,8 @@
 //!
 //! (both integrals are `pi sqrt(2) / 8 * omega_c^k`, by the Beta function), so `omega_c` is
 //! chosen as the largest cut-off whose noise stays below [`CURVATURE_NOISE_TARGET_PER_M`]
-//! (horizontal) and [`GRADE_NOISE_TARGET`] (elevation), limited to
+//! (horizontal) and [`GRADE_NOISE_TARGET`] (elevation), but no shorter than
+//! [`MIN_CUTOFF_SPACINGS`] point spacings (the sampling's Nyquist limit), limited to
 //! [`MIN_CUTOFF_WAVELENGTH_M`]..[`MAX_CUTOFF_WAVELENGTH_M`]. Sigma is estimated from the points
 //! by the scaled median of their fourth differences (see [`noise_sigma`]).
 
@@ -58,6 +59,12 @@ pub const GRADE_NOISE_TARGET: f64 = 0.003;
 /// Shortest cut-off wavelength, m: with clean data the smoother is nearly an interpolating spline
 /// (a 60 m long bend loses less than 0.01 % of its curvature) but stays well conditioned.
 pub const MIN_CUTOFF_WAVELENGTH_M: f64 = 6.0;
+
+/// The cut-off wavelength is at least this many point spacings: points `h` apart carry no
+/// information about wavelengths shorter than `2 h` (the Nyquist limit of the sampling), and a
+/// nearly interpolating spline rings there: on 11 m points of clothoid-and-arc turns it
+/// overshoots the curvature by 10 % at every change of curvature rate.
+pub const MIN_CUTOFF_SPACINGS: f64 = 2.0;
 
 /// Longest cut-off wavelength, m: very noisy data is not smoothed past this, so a bend of a
 /// couple of hundred metres survives (its curvature then shows the noise, not a flat line).
@@ -117,7 +124,8 @@ pub fn noise_sigma(seqs: &[&[f64]], closed: bool) -> f64 {
 
 /// Cut-off wavelength, m, that keeps the noise of the `order`-th derivative (2: curvature, 1:
 /// grade) of data with noise `sigma_m` at spacing `spacing_m` at `target` (see the module doc),
-/// limited to [`MIN_CUTOFF_WAVELENGTH_M`]..[`MAX_CUTOFF_WAVELENGTH_M`].
+/// at least [`MIN_CUTOFF_SPACINGS`] spacings and limited to
+/// [`MIN_CUTOFF_WAVELENGTH_M`]..[`MAX_CUTOFF_WAVELENGTH_M`].
 pub fn cutoff_for_noise(sigma_m: f64, spacing_m: f64, order: u32, target: f64) -> f64 {
     let exponent = (2 * order + 1) as f64;
     let denom = NOISE_GAIN * sigma_m * sigma_m * spacing_m;
@@ -126,7 +134,9 @@ pub fn cutoff_for_noise(sigma_m: f64, spacing_m: f64, order: u32, target: f64) -
     } else {
         f64::INFINITY
     };
-    (std::f64::consts::TAU / omega_c).clamp(MIN_CUTOFF_WAVELENGTH_M, MAX_CUTOFF_WAVELENGTH_M)
+    (std::f64::consts::TAU / omega_c)
+        .max(MIN_CUTOFF_SPACINGS * spacing_m)
+        .clamp(MIN_CUTOFF_WAVELENGTH_M, MAX_CUTOFF_WAVELENGTH_M)
 }
 
 /// `lambda` of the smoother for a cut-off wavelength, m^3 (`(L_c / 2 pi)^4` per m of grid).
@@ -350,6 +360,7 @@ mod tests {
         let om = std::f64::consts::TAU / l;
         let var = NOISE_GAIN * 1.5 * 1.5 * 5.0 * om.powi(5);
         assert!((var.sqrt() - CURVATURE_NOISE_TARGET_PER_M).abs() < 1e-12);
-        assert_eq!(cutoff_for_noise(0.0, 5.0, 2, 0.002), MIN_CUTOFF_WAVELENGTH_M);
+        assert_eq!(cutoff_for_noise(0.0, 1.0, 2, 0.002), MIN_CUTOFF_WAVELENGTH_M);
+        assert_eq!(cutoff_for_noise(0.0, 11.0, 2, 0.002), 22.0);
     }
 }
