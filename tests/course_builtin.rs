@@ -30,9 +30,16 @@ fn munson_is_a_closed_2430_m_loop_closing_within_a_centimetre() {
     let text = std::fs::read_to_string("courses/munson.toml").expect("file");
     let r = report("courses/munson.toml", &text).expect("builds");
     assert!(r.closure_gap_m < CLOSURE_TOL_M, "gap {}", r.closure_gap_m);
-    assert!(r.closure_gap_m < 1e-6, "the solve is exact: gap {}", r.closure_gap_m);
+    assert!(
+        r.closure_gap_m < 1e-6,
+        "the solve is exact: gap {}",
+        r.closure_gap_m
+    );
     assert!((r.length_m - 2430.0).abs() < 1e-9);
-    assert!((r.total_turning_rad - TAU).abs() < 1e-9, "designed CCW, +360 degrees");
+    assert!(
+        (r.total_turning_rad - TAU).abs() < 1e-9,
+        "designed CCW, +360 degrees"
+    );
     // The file's straights are the solution: the solve only absorbs rounding.
     let spec: toml::Value = toml::from_str(&text).expect("toml");
     let segs = spec["segment"].as_array().expect("segments");
@@ -43,7 +50,10 @@ fn munson_is_a_closed_2430_m_loop_closing_within_a_centimetre() {
         .collect();
     assert_eq!(stated.len(), 12);
     for ((label, solved), st) in r.straights.iter().zip(&stated) {
-        assert!((solved - st).abs() < 0.01, "{label}: file {st}, solved {solved}");
+        assert!(
+            (solved - st).abs() < 0.01,
+            "{label}: file {st}, solved {solved}"
+        );
     }
     let c = Course::builtin("munson").expect("builds");
     assert!(c.is_closed());
@@ -72,7 +82,11 @@ fn munson_has_twelve_turns_none_slower_than_about_40_kph() {
     assert!(big[0] * big[1] < 0.0 && big[2] * big[3] < 0.0);
     // Detected turn angles add up to the loop's -360 degrees less the gentle clothoid tails.
     let sum: f64 = st.turns.iter().map(|t| t.angle_rad).sum();
-    assert!((sum + TAU).abs() < 5f64.to_radians(), "{}", sum.to_degrees());
+    assert!(
+        (sum + TAU).abs() < 5f64.to_radians(),
+        "{}",
+        sum.to_degrees()
+    );
 }
 
 #[test]
@@ -82,8 +96,16 @@ fn munson_is_driven_clockwise_with_gradients_and_does_not_cross_itself() {
     assert!((c.stats().total_turning_rad + TAU).abs() < 1e-9);
     let st = c.stats();
     // The note's harmonics (+-1.7 %) plus the 4.71 % hill.
-    assert!(st.max_grade > 0.03 && st.max_grade < 0.07, "{}", st.max_grade);
-    assert!(st.min_grade < -0.03 && st.min_grade > -0.07, "{}", st.min_grade);
+    assert!(
+        st.max_grade > 0.03 && st.max_grade < 0.07,
+        "{}",
+        st.max_grade
+    );
+    assert!(
+        st.min_grade < -0.03 && st.min_grade > -0.07,
+        "{}",
+        st.min_grade
+    );
     assert!(st.elevation_range_m > 5.0 && st.elevation_range_m < 20.0);
     // Elevation and grade agree: integrating the grade returns the elevation change.
     let ds = c.spacing_m();
@@ -189,10 +211,15 @@ fn double_lane_change_ends_in_lane_c_heading_straight() {
     assert!(end.heading_rad.abs() < 1e-9);
     // In lane B (between the changes) the path is 5.605 m left and straight.
     let b = c.point_at(100.0 + 15.0 + 30.0 + 12.5);
-    assert!((b.y_m - 5.605).abs() < 1e-6 && b.curvature_per_m.abs() < 1e-12, "{b:?}");
+    assert!(
+        (b.y_m - 5.605).abs() < 1e-6 && b.curvature_per_m.abs() < 1e-12,
+        "{b:?}"
+    );
     // Curvature is continuous (clothoids): no step larger than one sample's ramp.
     let k = c.curvature_per_m();
-    let max_step = k.windows(2).fold(0.0_f64, |m, w| m.max((w[1] - w[0]).abs()));
+    let max_step = k
+        .windows(2)
+        .fold(0.0_f64, |m, w| m.max((w[1] - w[0]).abs()));
     assert!(max_step < 0.02, "{max_step}");
     assert!(c.stats().min_radius_m > 10.0 && c.stats().min_radius_m < 30.0);
 }

@@ -117,7 +117,10 @@ fn gpx_text(kind: Kind) -> String {
         }
         let (lat, lon, _) = ltp.to_geodetic([x, y, 0.0]);
         let ts = t.round() as u64;
-        assert!(ts < 3600, "the time stamp format assumes a lap under an hour");
+        assert!(
+            ts < 3600,
+            "the time stamp format assumes a lap under an hour"
+        );
         pts.push_str(&format!(
             "      <trkpt lat=\"{lat:.7}\" lon=\"{lon:.7}\"><ele>{:.1}</ele><time>{START_TIME}:{:02}:{:02}Z</time></trkpt>\n",
             BASE_ELEVATION_M + z,
@@ -155,7 +158,11 @@ fn regenerate_gps_files() {
 fn stored_gps_files_are_what_the_generator_makes() {
     for kind in [Kind::Dense, Kind::Sparse, Kind::Noisy] {
         let stored = std::fs::read_to_string(kind.file()).expect("stored file");
-        assert!(stored == gpx_text(kind), "{} differs from its generator", kind.file());
+        assert!(
+            stored == gpx_text(kind),
+            "{} differs from its generator",
+            kind.file()
+        );
     }
 }
 
@@ -192,7 +199,11 @@ fn fit(imported: &Course, design: &Course) -> Fit {
 fn matched_turns_deg(c: &Course, design: &Course) -> Vec<(f64, f64)> {
     let mid = |c: &Course, t: &tracksim::course::Turn| {
         let l = c.length_m();
-        let end = if t.end_m < t.start_m { t.end_m + l } else { t.end_m };
+        let end = if t.end_m < t.start_m {
+            t.end_m + l
+        } else {
+            t.end_m
+        };
         (0.5 * (t.start_m + end) / l).rem_euclid(1.0)
     };
     design
@@ -224,19 +235,35 @@ fn load(kind: Kind) -> Course {
 fn dense_track_imports_as_the_loop_it_was_made_from() {
     let design = Course::builtin("munson").expect("builtin");
     let c = load(Kind::Dense);
-    assert!(matches!(c.closure(), Closure::Detected { .. }), "{:?}", c.closure());
+    assert!(
+        matches!(c.closure(), Closure::Detected { .. }),
+        "{:?}",
+        c.closure()
+    );
     assert!(c.source().contains("Synthetic GPS track"));
     assert!((c.length_m() - 2430.0).abs() < 2.0, "{}", c.length_m());
     let f = fit(&c, &design);
-    assert!(f.max_lateral_m < 0.3, "off the design by {} m", f.max_lateral_m);
-    assert!(f.rms_lateral_m < 0.05, "rms off the design {} m", f.rms_lateral_m);
+    assert!(
+        f.max_lateral_m < 0.3,
+        "off the design by {} m",
+        f.max_lateral_m
+    );
+    assert!(
+        f.rms_lateral_m < 0.05,
+        "rms off the design {} m",
+        f.rms_lateral_m
+    );
     assert!(f.rms_curvature_err < 1.5e-3, "{}", f.rms_curvature_err);
     assert!(f.rms_grade_err < 2e-3, "{}", f.rms_grade_err);
     assert_eq!(c.stats().turn_count(), 12);
     for (d, i) in matched_turns_deg(&c, &design) {
         assert!((d - i).abs() < 3.0, "turn {i} vs design {d}");
     }
-    assert!((c.stats().min_radius_m / 40.0 - 1.0).abs() < 0.1, "{}", c.stats().min_radius_m);
+    assert!(
+        (c.stats().min_radius_m / 40.0 - 1.0).abs() < 0.1,
+        "{}",
+        c.stats().min_radius_m
+    );
 }
 
 #[test]
@@ -245,7 +272,11 @@ fn sparse_track_gives_the_designed_curvature() {
     let c = load(Kind::Sparse);
     assert!(c.is_closed());
     let f = fit(&c, &design);
-    assert!(f.max_lateral_m < 1.0, "off the design by {} m", f.max_lateral_m);
+    assert!(
+        f.max_lateral_m < 1.0,
+        "off the design by {} m",
+        f.max_lateral_m
+    );
     assert!(f.rms_curvature_err < 3e-3, "{}", f.rms_curvature_err);
     assert_eq!(c.stats().turn_count(), 12);
     for (d, i) in matched_turns_deg(&c, &design) {
@@ -268,7 +299,11 @@ fn raw_differenced(kind: Kind) -> Vec<(f64, f64, f64)> {
         let mut s = carry;
         while s < l {
             if let Some(ph) = prev_heading {
-                out.push((w[0][0] + dx * s / l, w[0][1] + dy * s / l, wrap_angle(h - ph)));
+                out.push((
+                    w[0][0] + dx * s / l,
+                    w[0][1] + dy * s / l,
+                    wrap_angle(h - ph),
+                ));
             }
             prev_heading = Some(h);
             s += 1.0;
@@ -302,12 +337,24 @@ fn noisy_track_raw_curvature_is_noise_but_smoothed_curvature_is_the_design() {
     assert!((rep.sigma_horizontal_m / 1.5 - 1.0).abs() < 0.2, "{rep:?}");
     assert!((rep.sigma_vertical_m / 1.5 - 1.0).abs() < 0.3, "{rep:?}");
     let f = fit(&c, &design);
-    assert!(f.rms_curvature_err < 0.25 * max_design_k, "{}", f.rms_curvature_err);
+    assert!(
+        f.rms_curvature_err < 0.25 * max_design_k,
+        "{}",
+        f.rms_curvature_err
+    );
     assert!(f.rms_curvature_err < raw_rms / 20.0);
     // The price of smoothing 1.5 m noise into usable curvature: the line cuts the hairpins.
     // Within two noise sigmas on average, four at worst.
-    assert!(f.rms_lateral_m < 2.0 * 1.5, "rms off the design {} m", f.rms_lateral_m);
-    assert!(f.max_lateral_m < 4.0 * 1.5, "off the design by {} m", f.max_lateral_m);
+    assert!(
+        f.rms_lateral_m < 2.0 * 1.5,
+        "rms off the design {} m",
+        f.rms_lateral_m
+    );
+    assert!(
+        f.max_lateral_m < 4.0 * 1.5,
+        "off the design by {} m",
+        f.max_lateral_m
+    );
     assert!(f.rms_grade_err < 0.01, "{}", f.rms_grade_err);
     assert_eq!(c.stats().turn_count(), 12, "{:#?}", c.stats().turns);
     for (d, i) in matched_turns_deg(&c, &design) {
@@ -316,8 +363,10 @@ fn noisy_track_raw_curvature_is_noise_but_smoothed_curvature_is_the_design() {
     println!(
         "noisy: raw rms {raw_rms:.4}/m, smoothed rms {:.4}/m, cut-off {:.0} m, grade rms {:.4}, \
          lateral rms {:.2} m, max {:.2} m",
-        f.rms_curvature_err, rep.cutoff_horizontal_m, f.rms_grade_err, f.rms_lateral_m,
+        f.rms_curvature_err,
+        rep.cutoff_horizontal_m,
+        f.rms_grade_err,
+        f.rms_lateral_m,
         f.max_lateral_m
     );
 }
-

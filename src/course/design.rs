@@ -5,7 +5,7 @@
 //! sigma, `theta(sigma) = theta0 + k0 sigma + (k1 - k0) sigma^2 / (2 l)`, and its position is
 //! `x(sigma) = x0 + integral cos(theta)`, `y(sigma) = y0 + integral sin(theta)` (the Fresnel
 //! integrals for a clothoid). The integrals are taken by 5-point Gauss-Legendre quadrature on
-//! sub-intervals of at most [`QUAD_STEP_M`]: exact for polynomials of degree 9, and the heading
+//! sub-intervals of at most 1 m (`QUAD_STEP_M`): exact for polynomials of degree 9, and the heading
 //! changes by at most 1/R rad per metre, so the error per metre is of order (1/R)^10 / 10!,
 //! far below a micrometre. Heading and curvature of the samples are exact.
 
@@ -123,7 +123,7 @@ pub(crate) fn solve_lane_change(advance_m: f64, offset_m: f64) -> Option<(f64, f
         }
         a -= (j22 * fx - j12 * fy) / det;
         k -= (-j21 * fx + j11 * fy) / det;
-        if !(a > 0.0) {
+        if a.is_nan() || a <= 0.0 {
             return None;
         }
     }
@@ -191,7 +191,9 @@ fn solve_closure(c: &Checker, spec: &SpecFile, pieces: &mut [Piece]) -> Result<(
         r[2] = target - len;
     }
     let aat = &a * a.transpose();
-    let inv = aat.try_inverse().filter(|m| m.iter().all(|v| v.is_finite()));
+    let inv = aat
+        .try_inverse()
+        .filter(|m| m.iter().all(|v| v.is_finite()));
     let Some(inv) = inv else {
         return Err(ck.error(
             "solve",
@@ -221,7 +223,12 @@ fn solve_closure(c: &Checker, spec: &SpecFile, pieces: &mut [Piece]) -> Result<(
 }
 
 /// The elevation model from `[elevation]` or the segments' `grade_pct`.
-fn elevation(c: &Checker, spec: &SpecFile, pieces: &[Piece], len: f64) -> Result<Elevation, SpecError> {
+fn elevation(
+    c: &Checker,
+    spec: &SpecFile,
+    pieces: &[Piece],
+    len: f64,
+) -> Result<Elevation, SpecError> {
     let z0 = spec.start.z_m;
     let Some(e) = &spec.elevation else {
         let mut s = 0.0;
@@ -233,9 +240,10 @@ fn elevation(c: &Checker, spec: &SpecFile, pieces: &[Piece], len: f64) -> Result
         return Ok(Elevation::Grades { z0, pieces: out });
     };
     if let Some(i) = spec.segment.iter().position(|s| s.grade_pct.is_some()) {
-        return Err(c
-            .sub(&format!("segment[{i}]"))
-            .error("grade_pct", "give grades per segment or an [elevation] table, not both"));
+        return Err(c.sub(&format!("segment[{i}]")).error(
+            "grade_pct",
+            "give grades per segment or an [elevation] table, not both",
+        ));
     }
     let ce = c.sub("elevation");
     if let Some(profile) = &e.profile {
@@ -282,7 +290,10 @@ fn elevation(c: &Checker, spec: &SpecFile, pieces: &[Piece], len: f64) -> Result
         if h.start_m + h.length_m > len + LENGTH_TOL_M {
             return Err(ch.error(
                 "length_m",
-                format!("the hill ends at {} m, past the course end {len:.3} m", h.start_m + h.length_m),
+                format!(
+                    "the hill ends at {} m, past the course end {len:.3} m",
+                    h.start_m + h.length_m
+                ),
             ));
         }
     }
@@ -295,7 +306,12 @@ fn elevation(c: &Checker, spec: &SpecFile, pieces: &[Piece], len: f64) -> Result
 }
 
 /// Samples the pieces at uniform spacing; returns the samples and the end pose `(x, y, theta)`.
-fn trace(pieces: &[Piece], spec: &SpecFile, elev: &Elevation, len: f64) -> (Samples, (f64, f64, f64)) {
+fn trace(
+    pieces: &[Piece],
+    spec: &SpecFile,
+    elev: &Elevation,
+    len: f64,
+) -> (Samples, (f64, f64, f64)) {
     let n = interval_count(len);
     let ds = len / n as f64;
     let mut out = Samples::with_intervals(spec.closed, n, ds);
@@ -413,8 +429,15 @@ pub(crate) fn build(file: &str, text: &str) -> Result<Designed, CourseError> {
     let mut pieces = expand(file, &spec)?;
     solve_closure(&c, &spec, &mut pieces)?;
     let len: f64 = pieces.iter().map(|p| p.length_m).sum();
-    if !(len > 0.0) {
+    if len.is_nan() || len <= 0.0 {
         return Err(c.error("segment", "the segments have no length").into());
+    }
+    if len > super::MAX_COURSE_LENGTH_M {
+        return Err(CourseError::TooLong {
+            file: file.to_string(),
+            length_m: len,
+            max_m: super::MAX_COURSE_LENGTH_M,
+        });
     }
     if let Some(target) = spec.length_m {
         if (len - target).abs() > LENGTH_TOL_M {
@@ -554,7 +577,10 @@ mod tests {
         let ys = l
             * (t / 3.0 - t.powi(3) / 42.0 + t.powi(5) / 1320.0 - t.powi(7) / 75600.0
                 + t.powi(9) / 6_894_720.0);
-        assert!((x - xs).abs() < 1e-9 && (y - ys).abs() < 1e-9, "{x} {xs} {y} {ys}");
+        assert!(
+            (x - xs).abs() < 1e-9 && (y - ys).abs() < 1e-9,
+            "{x} {xs} {y} {ys}"
+        );
     }
 
     #[test]
@@ -569,7 +595,10 @@ mod tests {
             straight: false,
         };
         let (x, y) = advance(&p, 0.3, 0.0, p.length_m);
-        let (xe, ye) = (r * ((0.3f64 + 2.8).sin() - 0.3f64.sin()), r * (0.3f64.cos() - (0.3f64 + 2.8).cos()));
+        let (xe, ye) = (
+            r * ((0.3f64 + 2.8).sin() - 0.3f64.sin()),
+            r * (0.3f64.cos() - (0.3f64 + 2.8).cos()),
+        );
         assert!((x - xe).abs() < 1e-10 && (y - ye).abs() < 1e-10);
     }
 

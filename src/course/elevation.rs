@@ -36,7 +36,10 @@ pub struct Hill {
 pub(crate) enum Elevation {
     /// Piecewise-constant grade: `(segment start station, segment end, grade)` in order, from
     /// elevation `z0`.
-    Grades { z0: f64, pieces: Vec<(f64, f64, f64)> },
+    Grades {
+        z0: f64,
+        pieces: Vec<(f64, f64, f64)>,
+    },
     /// Linear interpolation between `(station, elevation)` points.
     Profile(Vec<[f64; 2]>),
     /// `z0 + sum of harmonics + sum of hills`.

@@ -152,7 +152,9 @@ pub enum CourseError {
         needed: usize,
     },
     /// Every point lies at the same place.
-    #[error("{file}: all {count} points coincide at east {x_m} m, north {y_m} m: a course needs extent")]
+    #[error(
+        "{file}: all {count} points coincide at east {x_m} m, north {y_m} m: a course needs extent"
+    )]
     AllPointsCoincide {
         /// File name.
         file: String,
@@ -207,6 +209,16 @@ pub enum CourseError {
         /// Smallest radius accepted, m.
         min_radius_m: f64,
     },
+    /// Longer than any course the loader accepts (a unit mix-up or a stray point far away).
+    #[error("{file}: the course is {length_m:.0} m long, more than the {max_m:.0} m a course may be (a stray point, or coordinates in the wrong unit?)")]
+    TooLong {
+        /// File name.
+        file: String,
+        /// Length found, m.
+        length_m: f64,
+        /// Longest accepted, m.
+        max_m: f64,
+    },
     /// A segment-spec (TOML) problem: parse error or a key out of range.
     #[error(transparent)]
     Spec(#[from] SpecError),
@@ -230,7 +242,8 @@ impl CourseError {
             | CourseError::AllPointsCoincide { file, .. }
             | CourseError::FoldsBack { file, .. }
             | CourseError::SelfIntersects { file, .. }
-            | CourseError::TooSharp { file, .. } => file,
+            | CourseError::TooSharp { file, .. }
+            | CourseError::TooLong { file, .. } => file,
             CourseError::Spec(SpecError::Parse { file, .. })
             | CourseError::Spec(SpecError::Invalid { file, .. }) => file,
             CourseError::UnknownBuiltin { .. } => "",
@@ -251,7 +264,10 @@ mod tests {
             value: "NaN".into(),
         };
         let s = e.to_string();
-        assert!(s.starts_with("a.csv: line 7:") && s.contains("northing_m"), "{s}");
+        assert!(
+            s.starts_with("a.csv: line 7:") && s.contains("northing_m"),
+            "{s}"
+        );
         let g = CourseError::Gpx {
             file: "t.gpx".into(),
             at: Some(PointRef::TrackPoint {

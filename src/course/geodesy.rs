@@ -116,7 +116,11 @@ mod tests {
     #[test]
     fn round_trip_and_known_distances() {
         let ltp = LocalTangentPlane::new(39.47, -76.13, 10.0);
-        for enu in [[0.0, 0.0, 0.0], [700.0, -300.0, 5.0], [-2000.0, 1500.0, -3.0]] {
+        for enu in [
+            [0.0, 0.0, 0.0],
+            [700.0, -300.0, 5.0],
+            [-2000.0, 1500.0, -3.0],
+        ] {
             let (la, lo, h) = ltp.to_geodetic(enu);
             let back = ltp.to_enu(la, lo, h);
             for k in 0..3 {
@@ -132,6 +136,9 @@ mod tests {
         // A degree of longitude: N cos phi.
         let e = ltp.to_enu(39.47, -76.13 + 0.01, 10.0)[0];
         let nn = WGS84_A_M / (1.0 - e2() * p.sin().powi(2)).sqrt();
-        assert!((e - nn * p.cos() * 0.01f64.to_radians()).abs() < 0.01, "{e}");
+        assert!(
+            (e - nn * p.cos() * 0.01f64.to_radians()).abs() < 0.01,
+            "{e}"
+        );
     }
 }

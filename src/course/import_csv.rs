@@ -42,8 +42,20 @@ fn record_line(text: &str, starts: &[usize], byte: usize) -> u64 {
     line as u64
 }
 
+/// What the comment lines before the header say.
+struct HeaderComments {
+    /// Free text (provenance).
+    source: String,
+    /// `# name:` directive.
+    name: Option<String>,
+    /// `# closed:` directive.
+    closed: Option<bool>,
+    /// A `# closed:` directive with a bad value: (line, value).
+    bad: Option<(u64, String)>,
+}
+
 /// Provenance and directives from the comment lines before the header.
-fn header_comments(text: &str) -> (String, Option<String>, Option<bool>, Option<(u64, String)>) {
+fn header_comments(text: &str) -> HeaderComments {
     let mut source = Vec::new();
     let (mut name, mut closed, mut bad) = (None, None, None);
     for (i, line) in text.lines().enumerate() {
@@ -66,13 +78,23 @@ fn header_comments(text: &str) -> (String, Option<String>, Option<bool>, Option<
             source.push(c.to_string());
         }
     }
-    (source.join("\n"), name, closed, bad)
+    HeaderComments {
+        source: source.join("\n"),
+        name,
+        closed,
+        bad,
+    }
 }
 
 /// Reads CSV `text` from `file` (named in errors) into a [`Track`].
 pub fn read_csv(file: &str, text: &str) -> Result<Track, CourseError> {
     let starts = line_starts(text);
-    let (source, name, closed, bad) = header_comments(text);
+    let HeaderComments {
+        source,
+        name,
+        closed,
+        bad,
+    } = header_comments(text);
     if let Some((line, value)) = bad {
         return Err(CourseError::Csv {
             file: file.to_string(),

@@ -77,7 +77,12 @@ fn find_bad_coordinate(file: &str, tags: &[(u64, &str)]) -> Option<CourseError> 
                     return Some(CourseError::BadNumber {
                         file: file.to_string(),
                         at,
-                        field: if name == "lat" { "latitude" } else { "longitude" }.to_string(),
+                        field: if name == "lat" {
+                            "latitude"
+                        } else {
+                            "longitude"
+                        }
+                        .to_string(),
                         value: v.to_string(),
                     })
                 }

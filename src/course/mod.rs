@@ -48,6 +48,10 @@ use std::path::Path;
 /// that survived smoothing.
 pub const MIN_COURSE_RADIUS_M: f64 = 1.0;
 
+/// The longest course accepted, m (1000 km: a million samples, 56 MB of arrays). Anything
+/// longer is a stray point or a unit mix-up, and would only exhaust memory.
+pub const MAX_COURSE_LENGTH_M: f64 = 1.0e6;
+
 /// Options for importing measured points (CSV, GPX).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ImportOptions {
@@ -122,7 +126,11 @@ impl Course {
     fn finish(p: Parts) -> Result<Course, CourseError> {
         let s = &p.samples;
         let kmax = 1.0 / MIN_COURSE_RADIUS_M;
-        if let Some(i) = s.curvature_per_m.iter().position(|k| !(k.abs() <= kmax)) {
+        if let Some(i) = s
+            .curvature_per_m
+            .iter()
+            .position(|k| k.is_nan() || k.abs() > kmax)
+        {
             return Err(CourseError::TooSharp {
                 file: p.file.clone(),
                 at: locate_ref(&p.ref_stations, s.station_m[i], p.designed),
@@ -229,12 +237,20 @@ impl Course {
     }
 
     /// A course from CSV `text` (`file` names it in errors).
-    pub fn from_csv_str(file: &str, text: &str, opts: &ImportOptions) -> Result<Course, CourseError> {
+    pub fn from_csv_str(
+        file: &str,
+        text: &str,
+        opts: &ImportOptions,
+    ) -> Result<Course, CourseError> {
         Self::from_track(&import_csv::read_csv(file, text)?, opts)
     }
 
     /// A course from GPX `text` (`file` names it in errors).
-    pub fn from_gpx_str(file: &str, text: &str, opts: &ImportOptions) -> Result<Course, CourseError> {
+    pub fn from_gpx_str(
+        file: &str,
+        text: &str,
+        opts: &ImportOptions,
+    ) -> Result<Course, CourseError> {
         Self::from_track(&import_gpx::read_gpx(file, text)?, opts)
     }
 
@@ -245,11 +261,12 @@ impl Course {
             t.closed = opts.closed;
         }
         let clean = t.clean()?;
-        let r = resample::resample(&clean, opts.smoothing).map_err(|_| CourseError::TooFewPoints {
-            file: t.file.clone(),
-            found: clean.points.len(),
-            needed: track::MIN_TRACK_POINTS,
-        })?;
+        let r =
+            resample::resample(&clean, opts.smoothing).map_err(|_| CourseError::TooFewPoints {
+                file: t.file.clone(),
+                found: clean.points.len(),
+                needed: track::MIN_TRACK_POINTS,
+            })?;
         Self::finish(Parts {
             name: t.name.clone(),
             source: t.source.clone(),
@@ -273,7 +290,14 @@ impl Course {
             .iter()
             .map(|(s, r)| {
                 let t = len - s;
-                (if self.is_closed() { t.rem_euclid(len) } else { t }, r.clone())
+                (
+                    if self.is_closed() {
+                        t.rem_euclid(len)
+                    } else {
+                        t
+                    },
+                    r.clone(),
+                )
             })
             .collect();
         refs.sort_by(|a, b| a.0.total_cmp(&b.0));

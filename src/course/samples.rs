@@ -135,7 +135,14 @@ mod tests {
         let mut s = Samples::with_intervals(false, n, ds);
         for k in 0..=n {
             let a = k as f64 * ds / r;
-            s.push(r * a.sin(), r * (1.0 - a.cos()), 0.01 * k as f64 * ds, a, 1.0 / r, 0.01);
+            s.push(
+                r * a.sin(),
+                r * (1.0 - a.cos()),
+                0.01 * k as f64 * ds,
+                a,
+                1.0 / r,
+                0.01,
+            );
         }
         s
     }
@@ -161,7 +168,10 @@ mod tests {
         assert!((r.total_turning_rad() + PI / 2.0).abs() < 1e-12);
         let rr = r.reversed();
         for k in 0..=n {
-            assert_eq!((rr.x_m[k], rr.curvature_per_m[k]), (s.x_m[k], s.curvature_per_m[k]));
+            assert_eq!(
+                (rr.x_m[k], rr.curvature_per_m[k]),
+                (s.x_m[k], s.curvature_per_m[k])
+            );
             assert!(wrap_angle(rr.heading_rad[k] - s.heading_rad[k]).abs() < 1e-12);
         }
     }

@@ -114,8 +114,9 @@ pub(crate) struct ElevationSpec {
 /// courses reach 35 %, steering-course-driver.md 3.1), so only typing errors trip it.
 pub const MAX_GRADE_PCT: f64 = 100.0;
 
-/// Smallest radius a designed arc may have, m (a pivot turn is a maneuver, not a course).
-pub const MIN_DESIGN_RADIUS_M: f64 = 1.0;
+/// Smallest radius a designed arc may have, m: the course-wide limit (a pivot turn is a
+/// maneuver, not a course).
+pub const MIN_DESIGN_RADIUS_M: f64 = super::MIN_COURSE_RADIUS_M;
 
 /// A piece of centreline whose curvature varies linearly from `k0` to `k1` over `length_m`:
 /// heading `theta(sigma) = theta0 + k0 sigma + (k1 - k0) sigma^2 / (2 length)`.
@@ -264,7 +265,12 @@ pub(crate) fn expand(file: &str, spec: &SpecFile) -> Result<Vec<Piece>, SpecErro
                 let l = need(&c, "length_m", s.length_m, "clothoid")?;
                 c.positive("length_m", l)?;
                 let kmax = 1.0 / MIN_DESIGN_RADIUS_M;
-                let k0 = need(&c, "start_curvature_per_m", s.start_curvature_per_m, "clothoid")?;
+                let k0 = need(
+                    &c,
+                    "start_curvature_per_m",
+                    s.start_curvature_per_m,
+                    "clothoid",
+                )?;
                 c.in_range("start_curvature_per_m", k0, -kmax, kmax)?;
                 let k1 = need(&c, "end_curvature_per_m", s.end_curvature_per_m, "clothoid")?;
                 c.in_range("end_curvature_per_m", k1, -kmax, kmax)?;

@@ -360,7 +360,10 @@ mod tests {
         let om = std::f64::consts::TAU / l;
         let var = NOISE_GAIN * 1.5 * 1.5 * 5.0 * om.powi(5);
         assert!((var.sqrt() - CURVATURE_NOISE_TARGET_PER_M).abs() < 1e-12);
-        assert_eq!(cutoff_for_noise(0.0, 1.0, 2, 0.002), MIN_CUTOFF_WAVELENGTH_M);
+        assert_eq!(
+            cutoff_for_noise(0.0, 1.0, 2, 0.002),
+            MIN_CUTOFF_WAVELENGTH_M
+        );
         assert_eq!(cutoff_for_noise(0.0, 11.0, 2, 0.002), 22.0);
     }
 }

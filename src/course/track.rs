@@ -116,10 +116,7 @@ impl Track {
         let mut points: Vec<[f64; 3]> = Vec::with_capacity(self.points.len());
         let mut refs: Vec<PointRef> = Vec::with_capacity(self.points.len());
         for (p, r) in self.points.iter().zip(&self.refs) {
-            if points
-                .last()
-                .is_some_and(|q| q[0] == p[0] && q[1] == p[1])
-            {
+            if points.last().is_some_and(|q| q[0] == p[0] && q[1] == p[1]) {
                 continue;
             }
             points.push(*p);
@@ -162,6 +159,17 @@ impl Track {
             }
         }
         let closed = closure.is_closed();
+        let mut length: f64 = points.windows(2).map(|w| hdist(&w[0], &w[1])).sum();
+        if closed {
+            length += hdist(&points[0], points.last().expect("non-empty"));
+        }
+        if length.is_nan() || length > super::MAX_COURSE_LENGTH_M {
+            return Err(CourseError::TooLong {
+                file,
+                length_m: length,
+                max_m: super::MAX_COURSE_LENGTH_M,
+            });
+        }
         let xs: Vec<f64> = points.iter().map(|p| p[0]).collect();
         let ys: Vec<f64> = points.iter().map(|p| p[1]).collect();
         let zs: Vec<f64> = points.iter().map(|p| p[2]).collect();
