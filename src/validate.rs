@@ -96,7 +96,10 @@ impl<'a> Checker<'a> {
         if value.is_finite() && (lo..=hi).contains(&value) {
             Ok(())
         } else {
-            Err(self.error(name, format!("must be in [{lo}, {hi}], found {value}")))
+            Err(self.error(
+                name,
+                format!("must be in [{lo}, {hi}], found {value}"),
+            ))
         }
     }
 
@@ -143,10 +146,7 @@ mod tests {
         let c = Checker::new("v.toml").sub("engine");
         let e = c.positive("inertia_kgm2", -1.0).unwrap_err();
         let s = e.to_string();
-        assert!(
-            s.contains("v.toml") && s.contains("engine.inertia_kgm2") && s.contains("-1"),
-            "{s}"
-        );
+        assert!(s.contains("v.toml") && s.contains("engine.inertia_kgm2") && s.contains("-1"), "{s}");
         assert!(c.positive("x", f64::NAN).is_err());
         assert!(c.in_range("x", 0.5, 0.0, 1.0).is_ok());
         assert!(c.increasing("x", &[1.0, 1.0], 2).is_err());
