@@ -135,15 +135,19 @@ fn range_ends_are_near_the_public_estimates_and_contiguous() {
         let g = t.sprocket_ratio(r, [e, e]).unwrap();
         0.5 * (g[0] + g[1]) * W_RATED * r_s * 3.6
     };
-    let targets = [11.0, 27.0, 66.0]; // TVE 5.2 at 2600 rpm
+    // TVE 5.2 at 2600 rpm for the gear train's full sweeps (range 3 to e = +1, the kinematic
+    // 66 km/h); the spec ends range 3's sweep earlier (calibrated to the 61 km/h top speed).
+    let targets = [11.0, 27.0, 66.0];
     for (i, &r) in t.forward.iter().enumerate() {
         let def = &t.network.ranges[r];
-        let end = v(r, def.stroke_end);
+        let full_end = if i == 2 { 1.0 } else { def.stroke_end };
+        let end = v(r, full_end);
         assert!(
             (end / targets[i] - 1.0).abs() < 0.005,
             "range {} ends at {end}",
             def.name
         );
+        let end = v(r, def.stroke_end);
         if i + 1 < t.forward.len() {
             let next = t.forward[i + 1];
             let start = v(next, t.network.ranges[next].stroke_start);
@@ -195,9 +199,15 @@ fn the_network_reproduces_the_reduced_straight_line_relations() {
     let s: Vec<f64> = t
         .forward
         .iter()
-        .map(|&r| {
-            t.sprocket_ratio(r, [t.network.ranges[r].stroke_end; 2])
-                .unwrap()[0]
+        .enumerate()
+        .map(|(i, &r)| {
+            // the gear train's range ends (range 3 at its full sweep e = +1)
+            let e = if i == 2 {
+                1.0
+            } else {
+                t.network.ranges[r].stroke_end
+            };
+            t.sprocket_ratio(r, [e; 2]).unwrap()[0]
         })
         .collect();
     let model = ReducedModel {

@@ -122,6 +122,9 @@ fn efficiencies_fall_in_the_estimated_bands() {
             r.name,
             r.efficiency_mid
         );
-        assert!(r.efficiency_mid > r.efficiency_end, "peaks mid-range");
+        if r.stroke_end.abs() == 1.0 {
+            // a full sweep ends where the hydrostatic power share is largest
+            assert!(r.efficiency_mid > r.efficiency_end, "peaks mid-range");
+        }
     }
 }

@@ -10,11 +10,16 @@
 //! counter-clockwise from east; a positive yoke (or lateral offset, or curvature) means left.
 #![warn(missing_docs)]
 
+pub mod logistic;
 pub mod observation;
 pub mod path;
+pub mod pid;
+pub mod scripted;
 
 pub use observation::{Controls, Observation, Pose};
 pub use path::{PathPoint, PathPreview, Projection};
+pub use pid::{Pid, PidGains};
+pub use scripted::{ManeuverPlan, Phase, ScriptedManeuver};
 
 /// A driver model: turns an observation into controls once per driver update.
 ///

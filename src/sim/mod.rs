@@ -3,4 +3,5 @@
 
 pub mod integrator;
 pub mod plant;
+pub mod run;
 pub mod state;

@@ -1,0 +1,152 @@
+//! A PID controller with output limits and anti-windup, and the Pessen integral rule.
+//!
+//! Parallel form `u = Kp e + Ki int(e) + Kd de/dt`, trapezoidal integral, backward-difference
+//! derivative on the measurement (no derivative kick on set-point steps). Anti-windup by
+//! conditional integration: the integral is frozen while the output is saturated in the
+//! direction the error pushes it.
+
+/// PID gains in parallel form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PidGains {
+    /// Proportional gain.
+    pub kp: f64,
+    /// Integral gain, 1/s.
+    pub ki: f64,
+    /// Derivative gain, s.
+    pub kd: f64,
+}
+
+impl PidGains {
+    /// The Pessen integral rule from the ultimate gain `ku` and period `tu` (s):
+    /// `Kp = 0.7 Ku`, `Ti = 0.4 Tu`, `Td = 0.15 Tu`, so `Ki = 1.75 Ku / Tu` and
+    /// `Kd = 0.105 Ku Tu` (D. W. Pessen 1994; constants as tabulated in steering-course-driver.md
+    /// section 4.4, with the corrected `Kd`).
+    pub fn pessen(ku: f64, tu: f64) -> Self {
+        Self {
+            kp: 0.7 * ku,
+            ki: 1.75 * ku / tu,
+            kd: 0.105 * ku * tu,
+        }
+    }
+
+    /// The "some overshoot" rule, a gentler fallback: `Kp = 0.33 Ku`, `Ti = 0.5 Tu`,
+    /// `Td = 0.33 Tu`.
+    pub fn some_overshoot(ku: f64, tu: f64) -> Self {
+        Self {
+            kp: 0.33 * ku,
+            ki: 0.66 * ku / tu,
+            kd: 0.11 * ku * tu,
+        }
+    }
+}
+
+/// A PID controller's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pid {
+    /// Gains.
+    pub gains: PidGains,
+    /// Output limits `(lo, hi)`.
+    pub limits: (f64, f64),
+    integral: f64,
+    last_error: Option<f64>,
+    last_measurement: Option<f64>,
+}
+
+impl Pid {
+    /// A controller with `gains` and output limits `lo <= u <= hi`.
+    pub fn new(gains: PidGains, lo: f64, hi: f64) -> Self {
+        Self {
+            gains,
+            limits: (lo, hi),
+            integral: 0.0,
+            last_error: None,
+            last_measurement: None,
+        }
+    }
+
+    /// Clears the integral and the derivative memory.
+    pub fn reset(&mut self) {
+        self.integral = 0.0;
+        self.last_error = None;
+        self.last_measurement = None;
+    }
+
+    /// The integral state.
+    pub fn integral(&self) -> f64 {
+        self.integral
+    }
+
+    /// Presets the integral so the output equals `u` for zero error (bumpless hand-over).
+    pub fn preset_output(&mut self, u: f64) {
+        if self.gains.ki != 0.0 {
+            self.integral = u / self.gains.ki;
+        }
+    }
+
+    /// One update with set-point `target` and `measurement` over `dt` seconds.
+    pub fn update(&mut self, target: f64, measurement: f64, dt: f64) -> f64 {
+        let e = target - measurement;
+        let deriv = match self.last_measurement {
+            Some(m) if dt > 0.0 => -(measurement - m) / dt,
+            _ => 0.0,
+        };
+        let trial_integral = self.integral + 0.5 * (e + self.last_error.unwrap_or(e)) * dt;
+        let g = self.gains;
+        let unclamped = g.kp * e + g.ki * trial_integral + g.kd * deriv;
+        let (lo, hi) = self.limits;
+        let u = unclamped.clamp(lo, hi);
+        let saturated_same_way = (unclamped > hi && e > 0.0) || (unclamped < lo && e < 0.0);
+        if !saturated_same_way {
+            self.integral = trial_integral;
+        }
+        self.last_error = Some(e);
+        self.last_measurement = Some(measurement);
+        u
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pessen_constants() {
+        let g = PidGains::pessen(2.0, 4.0);
+        assert!((g.kp - 1.4).abs() < 1e-12);
+        assert!((g.ki - 0.875).abs() < 1e-12);
+        assert!((g.kd - 0.84).abs() < 1e-12);
+        // Ti = Kp/Ki = 0.4 Tu, Td = Kd/Kp = 0.15 Tu
+        assert!((g.kp / g.ki - 1.6).abs() < 1e-12);
+        assert!((g.kd / g.kp - 0.6).abs() < 1e-12);
+    }
+
+    #[test]
+    fn drives_a_first_order_plant_to_the_set_point_without_windup() {
+        // x' = (u - x)/tau, u in [0, 1], target 0.5 after a long saturated start
+        let mut pid = Pid::new(
+            PidGains {
+                kp: 2.0,
+                ki: 1.0,
+                kd: 0.0,
+            },
+            0.0,
+            1.0,
+        );
+        let (tau, dt) = (1.0, 0.01);
+        let mut x = 0.0;
+        let mut peak: f64 = 0.0;
+        for k in 0..3000 {
+            let target = if k < 500 { 5.0 } else { 0.5 }; // unreachable first: saturation
+            let u = pid.update(target, x, dt);
+            x += dt * (u - x) / tau;
+            if k > 500 {
+                peak = peak.max(x);
+            }
+        }
+        assert!((x - 0.5).abs() < 1e-3, "settles: {x}");
+        assert!(
+            peak < 1.0 + 1e-9,
+            "no windup overshoot beyond saturation: {peak}"
+        );
+    }
+}

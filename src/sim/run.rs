@@ -1,0 +1,205 @@
+//! The simulation: plant state, controller state and integrator history stepped together.
+//!
+//! One step: the driver's controls and the ground under the vehicle go in; the plant is evaluated
+//! (controller updated, accelerations solved), the state is advanced by Adams-Bashforth, and the
+//! step is checked. A run that goes numerically wrong, stalls the engine or asks for something
+//! the transmission cannot do ends with a [`SimError`] that says when, where and why; what was
+//! recorded up to then stays recorded.
+
+use drivers::{Controls, Observation, PathPreview, Pose};
+use thiserror::Error;
+
+use super::integrator::AdamsBashforth3;
+use super::plant::{Ground, Plant, StepSignals};
+use super::state::{idx, PlantState, N_STATES};
+use crate::vehicle::model::Vehicle;
+use crate::vehicle::transmission::ratio_control::ControllerState;
+
+/// Why a run ended early.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SimError {
+    /// The engine fell below its stall speed.
+    #[error("engine stalled at t = {t_s:.3} s (x = {x_m:.1} m, y = {y_m:.1} m): {rpm:.0} rpm is below the stall speed; the load exceeded what the engine could pull at that ratio")]
+    Stall {
+        /// Time, s.
+        t_s: f64,
+        /// East, m.
+        x_m: f64,
+        /// North, m.
+        y_m: f64,
+        /// Engine speed, rpm.
+        rpm: f64,
+    },
+    /// A state or derivative became NaN or infinite.
+    #[error("numerical blow-up at t = {t_s:.3} s: state `{what}` is not finite (step size too large for the dynamics?)")]
+    NonFinite {
+        /// Time, s.
+        t_s: f64,
+        /// Which state.
+        what: &'static str,
+    },
+    /// The transmission has no solution at the commanded strokes.
+    #[error("transmission has no solution at t = {t_s:.3} s (range {range}, strokes {stroke:?})")]
+    Transmission {
+        /// Time, s.
+        t_s: f64,
+        /// Range index.
+        range: usize,
+        /// Strokes.
+        stroke: [f64; 2],
+    },
+}
+
+/// Names of the state vector entries, for diagnoses.
+const STATE_NAMES: [&str; N_STATES] = [
+    "engine speed",
+    "x",
+    "y",
+    "heading",
+    "distance",
+    "fuel",
+    "fuel energy",
+    "indicated work",
+    "friction work",
+    "aux work",
+    "transmission loss",
+    "rolling work",
+    "grade work",
+    "aero work",
+    "centrifugal work",
+    "steering work",
+    "slip work",
+    "brake work",
+];
+
+/// A running simulation of one vehicle.
+pub struct Simulation<'v> {
+    /// The plant.
+    pub plant: Plant<'v>,
+    /// The integrated state.
+    pub state: PlantState,
+    /// The transmission controller's state.
+    pub controller: ControllerState,
+    ab: AdamsBashforth3<N_STATES>,
+    /// Step size, s.
+    pub dt_s: f64,
+    last: Option<StepSignals>,
+    deriv: [f64; N_STATES],
+}
+
+impl<'v> Simulation<'v> {
+    /// A vehicle at rest at the origin heading east, engine idling, range 1, zero stroke.
+    pub fn new(vehicle: &'v Vehicle, dt_s: f64) -> Self {
+        Self {
+            plant: Plant::new(vehicle),
+            state: PlantState::at_rest(vehicle.engine.idle_speed_radps()),
+            controller: ControllerState::at_rest(),
+            ab: AdamsBashforth3::new(),
+            dt_s,
+            last: None,
+            deriv: [0.0; N_STATES],
+        }
+    }
+
+    /// Places the vehicle at `pose` (heading along the path's start, say).
+    pub fn set_pose(&mut self, pose: Pose) {
+        self.state.y[idx::X] = pose.x_m;
+        self.state.y[idx::Y] = pose.y_m;
+        self.state.y[idx::HEADING] = pose.heading_rad;
+    }
+
+    /// The vehicle as the driver sees it now.
+    pub fn observation<'a>(&self, path: Option<&'a dyn PathPreview>) -> Observation<'a> {
+        let (speed, yaw, accel) = self
+            .last
+            .map(|s| (s.speed_mps, s.yaw_rate_radps, s.solution.accel_mps2))
+            .unwrap_or((0.0, 0.0, 0.0));
+        Observation {
+            time_s: self.state.t,
+            pose: self.pose(),
+            speed_mps: speed,
+            yaw_rate_rps: yaw,
+            accel_mps2: accel,
+            path,
+        }
+    }
+
+    /// Current pose.
+    pub fn pose(&self) -> Pose {
+        Pose {
+            x_m: self.state.y[idx::X],
+            y_m: self.state.y[idx::Y],
+            heading_rad: self.state.y[idx::HEADING],
+        }
+    }
+
+    /// Signals of the last step, if any.
+    pub fn last(&self) -> Option<&StepSignals> {
+        self.last.as_ref()
+    }
+
+    /// Advances one step with `controls` on `ground`. Allocation-free.
+    #[inline]
+    pub fn step(&mut self, controls: Controls, ground: Ground) -> Result<StepSignals, SimError> {
+        let t = self.state.t;
+        let sig = self
+            .plant
+            .evaluate(
+                &self.state,
+                &mut self.controller,
+                controls,
+                ground,
+                self.dt_s,
+                &mut self.deriv,
+            )
+            .ok_or(SimError::Transmission {
+                t_s: t,
+                range: 0,
+                stroke: [
+                    self.controller.e_avg - self.controller.d,
+                    self.controller.e_avg + self.controller.d,
+                ],
+            })?;
+        for (i, d) in self.deriv.iter().enumerate() {
+            if !d.is_finite() {
+                return Err(SimError::NonFinite {
+                    t_s: t,
+                    what: STATE_NAMES[i],
+                });
+            }
+        }
+        self.ab.step(&mut self.state.y, &self.deriv, self.dt_s);
+        self.state.t += self.dt_s;
+        self.state.loss_torque_nm = sig.op.input_torque_nm - sig.op.ideal.input_nm;
+        let w = self.state.y[idx::ENGINE];
+        if !w.is_finite() {
+            return Err(SimError::NonFinite {
+                t_s: self.state.t,
+                what: STATE_NAMES[idx::ENGINE],
+            });
+        }
+        if w < self.plant.vehicle.engine.stall_speed_radps() {
+            return Err(SimError::Stall {
+                t_s: self.state.t,
+                x_m: self.state.y[idx::X],
+                y_m: self.state.y[idx::Y],
+                rpm: crate::units::radps_to_rpm(w),
+            });
+        }
+        self.last = Some(sig);
+        Ok(sig)
+    }
+
+    /// Kinetic energy now (engine, sprockets, hull), J.
+    pub fn kinetic_energy_j(&self) -> f64 {
+        let v = self.plant.vehicle;
+        let c = &self.controller;
+        let range = v.schedule.ratio(c.slot).range;
+        let ratio = v
+            .transmission
+            .sprocket_ratio(range, [c.e_avg - c.d, c.e_avg + c.d])
+            .unwrap_or([0.0, 0.0]);
+        self.plant
+            .kinetic_energy_j(self.state.y[idx::ENGINE], ratio)
+    }
+}
