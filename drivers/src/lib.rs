@@ -18,7 +18,7 @@ pub mod scripted;
 
 pub use observation::{Controls, Observation, Pose};
 pub use path::{PathPoint, PathPreview, Projection};
-pub use pid::{Pid, PidGains};
+pub use pid::{Pid, PidGains, TuningRule};
 pub use scripted::{ManeuverPlan, Phase, ScriptedManeuver};
 
 /// A driver model: turns an observation into controls once per driver update.

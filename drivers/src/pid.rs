@@ -40,6 +40,34 @@ impl PidGains {
     }
 }
 
+/// Which Ziegler-Nichols-family rule turns a measured ultimate gain and period into PID gains
+/// (steering-course-driver.md section 4.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TuningRule {
+    /// Pessen integral rule: `Kp 0.7 Ku`, `Ti 0.4 Tu`, `Td 0.15 Tu` (the source paper's choice).
+    Pessen,
+    /// "Some overshoot": `Kp 0.33 Ku`, `Ti 0.5 Tu`, `Td 0.33 Tu`.
+    SomeOvershoot,
+    /// "No overshoot": `Kp 0.2 Ku`, `Ti 0.5 Tu`, `Td 0.33 Tu`.
+    #[default]
+    NoOvershoot,
+}
+
+impl TuningRule {
+    /// The gains for ultimate gain `ku` and period `tu` (s).
+    pub fn gains(self, ku: f64, tu: f64) -> PidGains {
+        match self {
+            TuningRule::Pessen => PidGains::pessen(ku, tu),
+            TuningRule::SomeOvershoot => PidGains::some_overshoot(ku, tu),
+            TuningRule::NoOvershoot => PidGains {
+                kp: 0.2 * ku,
+                ki: 0.4 * ku / tu,
+                kd: 0.066 * ku * tu,
+            },
+        }
+    }
+}
+
 /// A PID controller's state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pid {

@@ -3,6 +3,7 @@
 //! Every command prints a table for people and, with `--json`, one JSON object for scripts.
 //! Errors go to stderr with the file, key or line they concern and exit with status 1.
 
+mod maneuver;
 mod transmission;
 
 use std::path::PathBuf;
@@ -35,6 +36,10 @@ pub enum Command {
     /// speed at each range's start and end (km/h) at rated engine speed, efficiency, shift
     /// continuity and lossless power balance.
     Transmission(transmission::TransmissionArgs),
+    /// The source paper's scripted maneuver: accelerate from rest to a set speed (km/h), enter
+    /// steer along a logistic ramp to a set radius (m), hold, exit. Reports the achieved radius,
+    /// the steady speed, the straight and turning fuel rates (L/h) and the energy audit.
+    Maneuver(maneuver::ManeuverArgs),
 }
 
 /// Parses the command line, runs the command and maps errors to exit status 1.
@@ -54,6 +59,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     let vehicle = VehicleSource::from_arg(cli.vehicle.as_deref())?;
     match cli.command {
         Some(Command::Transmission(args)) => transmission::run(&vehicle, &args),
+        Some(Command::Maneuver(args)) => maneuver::run(&vehicle, &args),
         None => {
             // The main job (dynamic-versus-quasi comparison) arrives with the quasi-dynamic
             // issue; until then the bare command shows the transmission table.

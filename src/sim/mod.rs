@@ -1,7 +1,10 @@
 //! Simulation: the plant state, the Adams-Bashforth integrator, one plant evaluation, and the
 //! runners that drive it with a [`drivers::Driver`].
 
+pub mod audit;
 pub mod integrator;
+pub mod maneuver;
 pub mod plant;
 pub mod run;
 pub mod state;
+pub mod tune;

@@ -41,6 +41,8 @@ pub struct Ground {
 pub struct StepSignals {
     /// Throttle, brake, yoke as applied.
     pub controls: Controls,
+    /// Throttle after the fuelling response (dead time and boost lag).
+    pub fuel_throttle: f64,
     /// Transmission range index.
     pub range: usize,
     /// HSU strokes.
@@ -122,15 +124,19 @@ impl<'v> Plant<'v> {
         }
     }
 
-    /// Evaluates the plant: updates the controller state `ctl` (sample and hold over `dt`),
+    /// Evaluates the plant: `fuel_throttle` is the throttle after the fuelling response (it sets
+    /// the engine torque; the pedal in `controls` sets the schedule the transmission holds).
+    /// Updates the controller state `ctl` (sample and hold over `dt`),
     /// writes the state derivatives into `deriv` and returns the step's signals. `None` when the
     /// transmission has no solution at the commanded strokes (a modelling error).
     #[inline]
+    #[allow(clippy::too_many_arguments)] // every argument is a distinct input of the step: state, controller, two throttles, ground, dt, output
     pub fn evaluate(
         &self,
         x: &PlantState,
         ctl: &mut ControllerState,
         controls: Controls,
+        fuel_throttle: f64,
         ground: Ground,
         dt: f64,
         deriv: &mut [f64; N_STATES],
@@ -138,7 +144,7 @@ impl<'v> Plant<'v> {
         let v = self.vehicle;
         let controls = controls.clamped();
         let w = x.y[idx::ENGINE];
-        let eng = v.engine.torque(w, controls.throttle);
+        let eng = v.engine.torque(w, fuel_throttle);
         let w_cmd = v.engine.scheduled_speed_radps(controls.throttle);
         let out = self
             .controller
@@ -232,6 +238,7 @@ impl<'v> Plant<'v> {
         );
         Some(StepSignals {
             controls,
+            fuel_throttle,
             range: out.range,
             stroke: out.e,
             stroke_rate: out.e_rate,

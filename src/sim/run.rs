@@ -12,6 +12,7 @@ use thiserror::Error;
 use super::integrator::AdamsBashforth3;
 use super::plant::{Ground, Plant, StepSignals};
 use super::state::{idx, PlantState, N_STATES};
+use crate::vehicle::fuel_response::FuelResponse;
 use crate::vehicle::model::Vehicle;
 use crate::vehicle::transmission::ratio_control::ControllerState;
 
@@ -85,6 +86,7 @@ pub struct Simulation<'v> {
     pub dt_s: f64,
     last: Option<StepSignals>,
     deriv: [f64; N_STATES],
+    fuel_response: FuelResponse,
 }
 
 impl<'v> Simulation<'v> {
@@ -98,6 +100,7 @@ impl<'v> Simulation<'v> {
             dt_s,
             last: None,
             deriv: [0.0; N_STATES],
+            fuel_response: FuelResponse::new(&vehicle.engine_response, dt_s),
         }
     }
 
@@ -148,6 +151,7 @@ impl<'v> Simulation<'v> {
                 &self.state,
                 &mut self.controller,
                 controls,
+                self.fuel_response.update(controls.clamped().throttle),
                 ground,
                 self.dt_s,
                 &mut self.deriv,

@@ -94,6 +94,8 @@ pub struct EngineSpec {
     pub fuel: FuelSpec,
     /// `[engine.accessories]`: cooling fan and constant accessory load.
     pub accessories: AccessorySpec,
+    /// `[engine.response]`: how fast fuelling follows the throttle.
+    pub response: super::fuel_response::FuelResponseSpec,
 }
 
 /// `[engine.full_load]`: full-load (maximum) brake torque at the crankshaft.
@@ -163,6 +165,7 @@ impl EngineSpec {
     /// Checks every value; `c` is the checker of the `[engine]` table (e.g.
     /// `Checker::new(file).sub("engine")`), so errors name `engine.full_load.torque_nm` and so on.
     pub fn validate(&self, c: &Checker) -> Result<(), SpecError> {
+        self.response.validate(&c.sub("response"))?;
         c.positive("inertia_kgm2", self.inertia_kgm2)?;
         c.non_negative(
             "transmission_input_inertia_kgm2",

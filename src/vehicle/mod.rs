@@ -2,6 +2,7 @@
 
 pub mod drivetrain;
 pub mod engine;
+pub mod fuel_response;
 pub mod model;
 pub mod parts_spec;
 pub mod resistance;

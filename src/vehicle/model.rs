@@ -6,6 +6,7 @@ use serde::Deserialize;
 
 use super::drivetrain::DrivetrainParams;
 use super::engine::Engine;
+use super::fuel_response::FuelResponseSpec;
 use super::parts_spec::PlantPartsSpec;
 use super::resistance::Resistance;
 use super::steering::Steering;
@@ -42,6 +43,8 @@ pub struct Vehicle {
     pub file: String,
     /// Engine.
     pub engine: Engine,
+    /// How fast the engine's fuelling follows the throttle.
+    pub engine_response: FuelResponseSpec,
     /// Transmission.
     pub transmission: Transmission,
     /// Ratio coordinate, range selection and stroke allocation.
@@ -88,6 +91,7 @@ impl Vehicle {
             name: core.name,
             file: file.to_string(),
             engine,
+            engine_response: parts.engine.response,
             transmission,
             schedule,
             steering,

@@ -101,13 +101,13 @@ impl LossBreakdown {
     }
 }
 
-/// One loss-carrying element of a range: its reaction row, the speed rows of the two nodes whose
-/// speed difference it meshes at, and `1 - eta`.
+/// One loss-carrying element of a range: its reaction row, the speed row of the relative speed it
+/// meshes at (sun minus carrier for a planetary, the driven member for a gear train), and
+/// `1 - eta`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct MeshRow {
     reaction: [f64; PORTS],
-    speed_a: [f64; 3],
-    speed_b: [f64; 3],
+    relative_speed: [f64; 3],
     loss_fraction: f64,
 }
 
@@ -127,22 +127,22 @@ impl RangeLosses {
             .planetaries
             .iter()
             .enumerate()
-            .map(|(i, p)| MeshRow {
-                reaction: map.reaction[i],
-                speed_a: map.speed[p.sun],
-                speed_b: map.speed[p.carrier],
-                loss_fraction: 1.0 - p.mesh_efficiency,
+            .map(|(i, p)| {
+                let (a, b) = (map.speed[p.sun], map.speed[p.carrier]);
+                MeshRow {
+                    reaction: map.reaction[i],
+                    relative_speed: [a[0] - b[0], a[1] - b[1], a[2] - b[2]],
+                    loss_fraction: 1.0 - p.mesh_efficiency,
+                }
             })
             .collect();
-        let zero = [0.0; 3];
         let gears = net
             .gears
             .iter()
             .enumerate()
             .map(|(j, g)| MeshRow {
                 reaction: map.reaction[np + j],
-                speed_a: map.speed[g.to],
-                speed_b: zero,
+                relative_speed: map.speed[g.to],
                 loss_fraction: 1.0 - g.efficiency,
             })
             .collect();
@@ -156,9 +156,7 @@ impl RangeLosses {
             rows.iter()
                 .map(|r| {
                     let lam = reaction(&r.reaction, t);
-                    let wa = dot3(&r.speed_a, u);
-                    let wb = dot3(&r.speed_b, u);
-                    r.loss_fraction * (lam * (wa - wb)).abs()
+                    r.loss_fraction * (lam * dot3(&r.relative_speed, u)).abs()
                 })
                 .sum()
         };

@@ -47,6 +47,11 @@ fn shared_stroke(sched: &RangeSchedule, a: RangeSlot, b: RangeSlot) -> f64 {
     f64::NAN
 }
 
+/// The ratio demand may lead the applied ratio by at most the stroke travel of this long at the
+/// servo's rate limit (anti-windup). It must exceed the shift hysteresis band (2 % of a
+/// synchronous ratio is 0.002 at the 2-3 shift; 0.1 s of stroke travel there is 0.007).
+pub const WINDUP_HORIZON_S: f64 = 0.1;
+
 /// The controller's state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerState {
@@ -130,7 +135,15 @@ impl RatioController {
         // 1. ratio loop
         let err = (w_e - w_cmd) / w_cmd;
         st.g_dem += dt * (st.g_dem.abs() + self.g_bias) * err / self.tau_ratio;
-        st.g_dem = st.g_dem.clamp(0.0, self.g_max);
+        // Anti-windup: the demand stays within what the stroke servos can reach in
+        // WINDUP_HORIZON_S from the ratio applied now.
+        let now = sched.ratio(st.slot);
+        let g_now = now.g(st.e_avg);
+        let reach = (now.slope * self.rate_max * WINDUP_HORIZON_S).abs();
+        st.g_dem = st
+            .g_dem
+            .clamp(g_now - reach, g_now + reach)
+            .clamp(0.0, self.g_max);
         // 2. range
         let before = st.slot;
         let candidate = sched.select(st.slot, st.g_dem);

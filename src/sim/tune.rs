@@ -1,0 +1,114 @@
+//! Measuring the speed loop's ultimate gain and period by relay feedback (Astrom and Hagglund,
+//! 1984), for the Pessen integral rule.
+//!
+//! A relay of amplitude `h` around a bias throttle `u0` makes the speed oscillate with amplitude
+//! `a` at the ultimate period `Tu`; the describing function of an ideal relay gives the ultimate
+//! gain `Ku = 4 h / (pi a)`. The bias is the throttle that held the speed during a settling run
+//! under proportional control.
+
+use drivers::{Controls, Pid, PidGains};
+
+use super::plant::Ground;
+use super::run::{SimError, Simulation};
+use crate::vehicle::model::Vehicle;
+
+/// Relay amplitude in throttle: large enough to give a clear oscillation, small enough to stay on
+/// the command schedule's smooth part.
+const RELAY_AMPLITUDE: f64 = 0.03;
+/// PI gains (throttle per m/s, per m) used only to settle before the relay starts: slow and safe,
+/// the relay measures the real loop afterwards.
+const SETTLE_GAINS: PidGains = PidGains {
+    kp: 0.2,
+    ki: 0.02,
+    kd: 0.0,
+};
+/// Settling time before the relay, s.
+const SETTLE_S: f64 = 40.0;
+/// Relay cycles ignored while the oscillation builds up, then cycles measured.
+const WARMUP_CYCLES: usize = 2;
+/// Relay cycles averaged.
+const MEASURED_CYCLES: usize = 3;
+/// Longest relay run, s.
+const RELAY_TIMEOUT_S: f64 = 120.0;
+
+/// The measured ultimate gain (throttle per m/s) and period (s).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct UltimateGain {
+    /// Ultimate gain, throttle per m/s.
+    pub ku: f64,
+    /// Ultimate period, s.
+    pub tu: f64,
+    /// Throttle that holds the speed (the relay bias).
+    pub bias_throttle: f64,
+}
+
+/// Runs the relay experiment at `speed_mps` on `ground`. `None` if no sustained oscillation
+/// appeared (the speed never crossed the set point often enough).
+pub fn relay_speed_loop(
+    vehicle: &Vehicle,
+    ground: Ground,
+    speed_mps: f64,
+    dt_s: f64,
+) -> Result<Option<UltimateGain>, SimError> {
+    let mut sim = Simulation::new(vehicle, dt_s);
+    let mut throttle_avg = 0.0;
+    let mut n_avg = 0usize;
+    let mut pid = Pid::new(SETTLE_GAINS, 0.0, 1.0);
+    while sim.state.t < SETTLE_S {
+        let v = sim.observation(None).speed_mps;
+        let c = Controls {
+            throttle: pid.update(speed_mps, v, dt_s),
+            brake: 0.0,
+            steer: 0.0,
+        };
+        sim.step(c, ground)?;
+        if sim.state.t > 0.75 * SETTLE_S {
+            throttle_avg += c.throttle;
+            n_avg += 1;
+        }
+    }
+    let u0 = if n_avg > 0 {
+        throttle_avg / n_avg as f64
+    } else {
+        0.0
+    };
+    let t0 = sim.state.t;
+    let mut last_sign = 0.0;
+    let mut crossings: Vec<f64> = Vec::new();
+    let (mut vmin, mut vmax) = (f64::INFINITY, f64::NEG_INFINITY);
+    while sim.state.t - t0 < RELAY_TIMEOUT_S {
+        let v = sim.observation(None).speed_mps;
+        let e = speed_mps - v;
+        let sign = if e >= 0.0 { 1.0 } else { -1.0 };
+        if sign > 0.0 && last_sign < 0.0 {
+            crossings.push(sim.state.t);
+        }
+        last_sign = sign;
+        if crossings.len() > WARMUP_CYCLES {
+            vmin = vmin.min(v);
+            vmax = vmax.max(v);
+        }
+        if crossings.len() > WARMUP_CYCLES + MEASURED_CYCLES {
+            break;
+        }
+        let c = Controls {
+            throttle: (u0 + sign * RELAY_AMPLITUDE).clamp(0.0, 1.0),
+            brake: 0.0,
+            steer: 0.0,
+        };
+        sim.step(c, ground)?;
+    }
+    if crossings.len() <= WARMUP_CYCLES + MEASURED_CYCLES
+        || vmax.partial_cmp(&vmin) != Some(std::cmp::Ordering::Greater)
+    {
+        return Ok(None);
+    }
+    let k = crossings.len();
+    let tu = (crossings[k - 1] - crossings[WARMUP_CYCLES]) / (k - 1 - WARMUP_CYCLES) as f64;
+    let a = 0.5 * (vmax - vmin);
+    Ok(Some(UltimateGain {
+        ku: 4.0 * RELAY_AMPLITUDE / (std::f64::consts::PI * a),
+        tu,
+        bias_throttle: u0,
+    }))
+}
