@@ -1,0 +1,300 @@
+//! Shared helpers of the random test suites: seeded input generators (ruckig's test strategy:
+//! normal positions, uniform limits and states) and independent checks of a trajectory.
+#![allow(dead_code)]
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use traj::{calculate, Input, Limits, State, Target, Trajectory};
+
+/// Relative (and, near zero, absolute) amount by which a limit may be exceeded outside the
+/// brake: ruckig's figure; the solver itself works to 1e-13 (`traj::tolerance::LIMIT`).
+pub const LIMIT_TOL: f64 = 1e-12;
+
+/// End-state tolerances (ruckig's figures, the crate's public guarantee).
+pub const POSITION_TOL: f64 = 1e-8;
+/// See [`POSITION_TOL`].
+pub const VELOCITY_TOL: f64 = 1e-8;
+/// See [`POSITION_TOL`].
+pub const ACCELERATION_TOL: f64 = 1e-10;
+
+/// Re-planning from a state on the trajectory must reproduce the remaining duration to this
+/// relative accuracy (plus the same absolute amount). The remaining duration is a continuous
+/// function of the state; the durations of the candidate profiles are accurate to ~1e-12
+/// except next to a double root of the case polynomial, where a root is only determined to
+/// ~sqrt(eps) = 1.5e-8 relative. 1e-7 leaves margin for that.
+pub const DURATION_TOL: f64 = 1e-7;
+
+/// Number of random cases: `TRAJ_RANDOM_CASES` if set, else `default`.
+pub fn cases(default: usize) -> usize {
+    std::env::var("TRAJ_RANDOM_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+/// Seeded random generator of inputs.
+pub struct Gen {
+    rng: ChaCha8Rng,
+}
+
+impl Gen {
+    /// A generator with a fixed seed.
+    pub fn new(seed: u64) -> Self {
+        Self {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        }
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        if hi > lo {
+            self.rng.random_range(lo..hi)
+        } else {
+            lo
+        }
+    }
+
+    /// `true` with probability `p`.
+    pub fn chance(&mut self, p: f64) -> bool {
+        self.rng.random_bool(p)
+    }
+
+    /// Normal by the Box-Muller transform.
+    pub fn normal(&mut self, mean: f64, sd: f64) -> f64 {
+        let u1: f64 = 1.0 - self.rng.random::<f64>(); // (0, 1]
+        let u2: f64 = self.rng.random();
+        mean + sd * (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+
+    /// Random limits: uniform magnitudes, directional minima half of the time.
+    pub fn limits(&mut self, scale: f64) -> Limits {
+        let vmax = self.uniform(0.1, 10.0) * scale;
+        let amax = self.uniform(0.1, 10.0);
+        let jmax = self.uniform(0.1, 10.0);
+        let mut lim = Limits::new(vmax, amax, jmax);
+        if self.chance(0.5) {
+            lim.min_velocity = -self.uniform(0.1, 10.0) * scale;
+        }
+        if self.chance(0.5) {
+            lim.min_acceleration = -self.uniform(0.1, 10.0);
+        }
+        lim
+    }
+
+    /// A value in `[lo, hi]`, hitting either end (or zero, when inside) now and then.
+    fn with_edges(&mut self, lo: f64, hi: f64) -> f64 {
+        let r: f64 = self.rng.random();
+        if r < 0.08 {
+            lo
+        } else if r < 0.16 {
+            hi
+        } else if r < 0.24 && lo <= 0.0 && hi >= 0.0 {
+            0.0
+        } else {
+            self.uniform(lo, hi)
+        }
+    }
+
+    /// A state inside the safe set (no brake needed): `a` within its limits and
+    /// `v_min + a²/(2j) [a<0] <= v <= v_max - a²/(2j) [a>0]`.
+    pub fn inside_state(&mut self, lim: &Limits, position_sd: f64) -> State {
+        self.state_in(lim, position_sd, false)
+    }
+
+    /// A valid target state: `v_min + a²/(2j) <= v <= v_max - a²/(2j)`.
+    pub fn target_state(&mut self, lim: &Limits, position_sd: f64) -> State {
+        self.state_in(lim, position_sd, true)
+    }
+
+    fn state_in(&mut self, lim: &Limits, position_sd: f64, both_sides: bool) -> State {
+        loop {
+            let a = self.with_edges(lim.min_acceleration, lim.max_acceleration);
+            let swing = a * a / (2.0 * lim.max_jerk);
+            let (mut lo, mut hi) = (lim.min_velocity, lim.max_velocity);
+            if a > 0.0 || both_sides {
+                hi -= swing;
+            }
+            if a < 0.0 || both_sides {
+                lo += swing;
+            }
+            if lo > hi {
+                continue;
+            }
+            let v = self.with_edges(lo, hi);
+            let p = self.normal(0.0, position_sd);
+            return State::new(p, v, a);
+        }
+    }
+
+    /// A state outside the safe set (a brake is needed).
+    pub fn outside_state(&mut self, lim: &Limits, position_sd: f64) -> State {
+        let span = lim.max_velocity - lim.min_velocity;
+        loop {
+            let v = self.uniform(lim.min_velocity - span, lim.max_velocity + span);
+            let a = self.uniform(2.0 * lim.min_acceleration, 2.0 * lim.max_acceleration);
+            let s = State::new(self.normal(0.0, position_sd), v, a);
+            if !inside(&s, lim) {
+                return s;
+            }
+        }
+    }
+}
+
+/// Independent membership test of the forward safe set.
+pub fn inside(s: &State, lim: &Limits) -> bool {
+    let (v, a, j) = (s.velocity, s.acceleration, lim.max_jerk);
+    a <= lim.max_acceleration
+        && a >= lim.min_acceleration
+        && v <= lim.max_velocity
+        && v >= lim.min_velocity
+        && (a <= 0.0 || v + a * a / (2.0 * j) <= lim.max_velocity)
+        && (a >= 0.0 || v - a * a / (2.0 * j) >= lim.min_velocity)
+}
+
+fn exceeds(value: f64, limit: f64) -> bool {
+    value > limit + LIMIT_TOL * limit.abs().max(1.0)
+}
+
+fn under(value: f64, limit: f64) -> bool {
+    value < limit - LIMIT_TOL * limit.abs().max(1.0)
+}
+
+/// `(p, v, a)` after `t` with constant jerk `j` (independent of the crate's integrator).
+pub fn step(s: State, j: f64, t: f64) -> State {
+    State::new(
+        s.position + s.velocity * t + s.acceleration * t * t / 2.0 + j * t * t * t / 6.0,
+        s.velocity + s.acceleration * t + j * t * t / 2.0,
+        s.acceleration + j * t,
+    )
+}
+
+/// The end state obtained by integrating the last phase from its stored start state (not the
+/// snapped `Trajectory::end`); the stored phase starts are checked for continuity separately.
+pub fn integrated_end(traj: &Trajectory) -> State {
+    match traj.phases().last() {
+        Some(ph) => step(ph.start, ph.jerk, ph.duration),
+        None => traj.start(),
+    }
+}
+
+fn check_state_limits(s: &State, lim: &Limits, what: &str) -> Result<(), String> {
+    if exceeds(s.velocity, lim.max_velocity) || under(s.velocity, lim.min_velocity) {
+        return Err(format!("{what}: velocity {} outside limits", s.velocity));
+    }
+    if exceeds(s.acceleration, lim.max_acceleration)
+        || under(s.acceleration, lim.min_acceleration)
+    {
+        return Err(format!("{what}: acceleration {} outside limits", s.acceleration));
+    }
+    Ok(())
+}
+
+/// Structural and limit checks of a trajectory: finite, durations > 0, |jerk| <= j_max, phase
+/// states continuous, and (after the brake) velocity and acceleration within limits at every
+/// phase boundary, at velocity extrema inside phases and at `samples` random times.
+pub fn check_structure(
+    traj: &Trajectory,
+    lim: &Limits,
+    gen: &mut Gen,
+    samples: usize,
+) -> Result<(), String> {
+    let d = traj.duration();
+    if !d.is_finite() || d < 0.0 {
+        return Err(format!("bad duration {d}"));
+    }
+    let mut s = traj.start();
+    let mut time = 0.0;
+    for (k, ph) in traj.phases().iter().enumerate() {
+        let st = ph.start;
+        if ![st.position, st.velocity, st.acceleration, ph.jerk, ph.duration]
+            .iter()
+            .all(|x| x.is_finite())
+        {
+            return Err(format!("phase {k} not finite: {ph:?}"));
+        }
+        if ph.duration <= 0.0 || ph.jerk.abs() > lim.max_jerk {
+            return Err(format!("phase {k} bad duration or jerk: {ph:?}"));
+        }
+        let cont = (st.position - s.position).abs() <= 1e-9 * (1.0 + s.position.abs())
+            && (st.velocity - s.velocity).abs() <= 1e-9 * (1.0 + s.velocity.abs())
+            && (st.acceleration - s.acceleration).abs() <= 1e-9 * (1.0 + s.acceleration.abs());
+        if !cont || (ph.start_time - time).abs() > 1e-9 * (1.0 + time) {
+            return Err(format!("phase {k} discontinuous: {ph:?} vs {s:?} at {time}"));
+        }
+        let end = step(st, ph.jerk, ph.duration);
+        if !ph.brake {
+            check_state_limits(&st, lim, &format!("phase {k} start"))?;
+            check_state_limits(&end, lim, &format!("phase {k} end"))?;
+            if ph.jerk != 0.0 {
+                let tz = -st.acceleration / ph.jerk;
+                if tz > 0.0 && tz < ph.duration {
+                    let ext = step(st, ph.jerk, tz);
+                    check_state_limits(&ext, lim, &format!("phase {k} extremum"))?;
+                }
+            }
+        }
+        s = end;
+        time += ph.duration;
+    }
+    let brake = traj.brake_duration();
+    for _ in 0..samples {
+        let t = gen.uniform(brake, d.max(brake));
+        let (p, v, a, j) = traj.at_time(t);
+        if ![p, v, a, j].iter().all(|x| x.is_finite()) {
+            return Err(format!("non-finite sample at {t}"));
+        }
+        check_state_limits(&State::new(p, v, a), lim, &format!("sample at {t}"))?;
+    }
+    Ok(())
+}
+
+/// The integrated end state matches the target.
+pub fn check_end(traj: &Trajectory, target: &Target) -> Result<(), String> {
+    let e = integrated_end(traj);
+    let (vf, af) = (target.velocity(), target.acceleration());
+    let ok_p = match target {
+        Target::Position(s) => (e.position - s.position).abs() <= POSITION_TOL,
+        Target::Velocity { .. } => true,
+    };
+    if !ok_p || (e.velocity - vf).abs() > VELOCITY_TOL || (e.acceleration - af).abs() > ACCELERATION_TOL
+    {
+        return Err(format!("end state {e:?} misses target {target:?}"));
+    }
+    Ok(())
+}
+
+/// Re-plans from the state at a random time and compares duration and remainder.
+pub fn check_replan(input: &Input, traj: &Trajectory, gen: &mut Gen) -> Result<f64, String> {
+    let d = traj.duration();
+    let brake = traj.brake_duration();
+    let t = gen.uniform(brake, d.max(brake));
+    let mut again = *input;
+    again.current = traj.state_at(t);
+    let second = calculate(&again).map_err(|e| format!("re-plan at t = {t} failed: {e}"))?;
+    let rest = d - t;
+    let err = (second.duration() - rest).abs();
+    if err > DURATION_TOL * (1.0 + rest) {
+        return Err(format!(
+            "re-plan at t = {t} from {:?}: duration {} but {} remained (kinds {:?} -> {:?})",
+            again.current,
+            second.duration(),
+            rest,
+            traj.kind(),
+            second.kind()
+        ));
+    }
+    for k in 1..=4 {
+        let s = second.duration() * k as f64 / 4.0;
+        let a = second.state_at(s);
+        let b = traj.state_at(t + s);
+        let scale = 1.0 + rest;
+        let dp = (a.position - b.position).abs();
+        let dv = (a.velocity - b.velocity).abs();
+        if dp > 1e-6 * scale * scale || dv > 1e-6 * scale {
+            return Err(format!(
+                "re-plan at t = {t}: remainder differs at +{s}: {a:?} vs {b:?}"
+            ));
+        }
+    }
+    Ok(err)
+}
