@@ -1,29 +1,26 @@
-//! Brake pre-trajectory: brings a current state that violates the limits back inside them.
+//! Brake pre-trajectory for a current state outside the limits (ruckig's `brake.cpp`, in
+//! concept).
 //!
-//! The safe set `S` is the set of `(v, a)` from which the limits can be kept for ever:
+//! Bringing the acceleration `a` to zero as fast as the jerk limit allows moves the velocity to
+//! the *stop velocity* `v_s = v + a|a|/(2j)`. The state can keep the velocity limits only if
+//! `v_min <= v_s <= v_max` (ruckig's `|a| <= sqrt(2 j (v_max - |v|))`, with directional
+//! limits). The brake handles, by at most two phases:
 //!
-//! ```text
-//! a_min <= a <= a_max,
-//! a >= 0:  v_min <= v <= v_max - a²/(2j)      (a > 0 can still be brought to 0 below v_max)
-//! a <= 0:  v_min + a²/(2j) <= v <= v_max
-//! ```
+//! * **too fast**, `v_s > v_max`: jerk `-j` down to the trough `a_t = -sqrt(a²/2 + j (v - v_max))`
+//!   (or to `a_min` and hold it) until the state lies on the *release curve*
+//!   `v = v_max + a²/(2j)`, `a < 0`, from which `+j` lands exactly at `(v_max, 0)`. Along `-j`
+//!   the quantity `a²/2 + j (v - v_max)` is invariant, so `a_t` is fixed from the start (and
+//!   re-planning mid-brake continues the same brake). The profile that follows starts with the
+//!   state still above `v_max` and either releases (`+j` to `(v_max, 0)`) or keeps braking if
+//!   the target needs it; until the velocity is back within the limits that part of the first
+//!   profile phase also counts as brake ([`crate::Trajectory::brake_duration`]).
+//! * **too slow**, `v_s < v_min`: the mirror image.
+//! * **acceleration beyond a limit** (with `v_min <= v_s <= v_max`): jerk `∓j` until the
+//!   acceleration is at the limit. This keeps `v_s` constant, so no velocity violation appears.
 //!
-//! (ruckig's `|a| <= sqrt(2 j (v_max - |v|))` with directional limits). The main profile starts
-//! in `S` and keeps every limit. A state outside `S` is handled first, by at most two phases:
-//!
-//! * **too fast** (`v > v_max`, or `a > 0` and `v + a²/(2j) > v_max`): jerk towards the braking
-//!   acceleration `a_b = max(a_min, -sqrt(2 j (v_max - v_min)))` (the strongest deceleration
-//!   that is still in `S` at `v = v_max`), hold it, and stop as soon as `v = v_max` with
-//!   `a_b <= a <= 0`, which is in `S`. While `a > 0` the jerk `-j` keeps `v + a²/(2j)`
-//!   constant, so the excess cannot be removed earlier; afterwards `v` falls as fast as the
-//!   limits allow.
-//! * **too slow**: the mirror image.
-//! * **acceleration beyond a limit only**: jerk `∓j` until the acceleration is at the limit
-//!   (this keeps the stop velocity `v ± a²/(2j)` constant, so no velocity violation appears).
-//!
-//! When the state both overshoots and undershoots (`v > v_max` while decelerating so hard that
-//! `v - a²/(2j) < v_min`) the undershoot is handled first (`+j` stops the plunge; `v` falls
-//! below `v_max` on the way). During the brake the limits are, by definition, not met.
+//! A state with `v > v_max` but `v_s <= v_max` (already decelerating enough) needs no brake
+//! phase: the profile recovers by itself. During the brake the limits are, by definition, not
+//! met; the jerk limit always is.
 
 use crate::limits::Limits;
 use crate::profile::{above, below, integrate, Segment};
@@ -39,23 +36,27 @@ pub(crate) struct Brake {
 
 impl Default for Brake {
     fn default() -> Self {
-        let none = Segment {
-            t: 0.0,
-            j: 0.0,
-            hold: None,
-        };
         Self {
             len: 0,
-            segments: [none; 2],
+            segments: [Segment::EMPTY; 2],
         }
     }
 }
 
 impl Brake {
-    fn push(&mut self, t: f64, j: f64, hold: Option<f64>) {
-        if t > 0.0 && self.len < 2 {
-            self.segments[self.len] = Segment { t, j, hold };
+    fn push(&mut self, segment: Segment) {
+        if segment.t > 0.0 && self.len < 2 {
+            self.segments[self.len] = segment;
             self.len += 1;
+        }
+    }
+
+    /// Marks the last phase as ending exactly at velocity `v`: a long brake integrates the
+    /// velocity across a wide range, and the rounding noise of that (about `1e-16` of the range)
+    /// must not leave the braked state off the release curve.
+    fn ends_at(&mut self, v: f64) {
+        if self.len > 0 {
+            self.segments[self.len - 1].end_velocity = Some(v);
         }
     }
 
@@ -70,95 +71,48 @@ impl Brake {
         for seg in self.phases() {
             a = seg.hold.unwrap_or(a);
             (p, v, a) = integrate(p, v, a, seg.j, seg.t);
+            v = seg.end_velocity.unwrap_or(v);
         }
         (p, v, a)
     }
 }
 
-/// Limits in one orientation (the lower side is handled as the mirrored upper side).
-#[derive(Clone, Copy)]
-struct Side {
-    vmax: f64,
-    vmin: f64,
-    amax: f64,
-    amin: f64,
-    j: f64,
-}
-
-impl Side {
-    fn mirrored(self) -> Self {
-        Self {
-            vmax: -self.vmin,
-            vmin: -self.vmax,
-            amax: -self.amin,
-            amin: -self.amax,
-            j: self.j,
-        }
-    }
-
-    /// `v > v_max`, or `a > 0` and the velocity will pass `v_max` before `a` can be zero.
-    fn too_fast(&self, v: f64, a: f64) -> bool {
-        above(v, self.vmax) || (a > 0.0 && above(v + a * a / (2.0 * self.j), self.vmax))
-    }
-}
-
-/// Plans the brake pre-trajectory for the current `(v, a)`; empty if it is inside the limits.
+/// Plans the brake pre-trajectory for the current `(v, a)`; empty if none is needed.
 pub(crate) fn plan(v: f64, a: f64, limits: &Limits) -> Brake {
-    let up = Side {
-        vmax: limits.max_velocity,
-        vmin: limits.min_velocity,
-        amax: limits.max_acceleration,
-        amin: limits.min_acceleration,
-        j: limits.max_jerk,
-    };
-    let down = up.mirrored();
-    let fast = up.too_fast(v, a);
-    let slow = down.too_fast(-v, -a);
+    let j = limits.max_jerk;
+    let stop = v + a * a.abs() / (2.0 * j);
     let mut brake = Brake::default();
-    if fast && (a > 0.0 || !slow) {
-        slow_down(v, a, &up, 1.0, &mut brake);
-    } else if slow {
-        slow_down(-v, -a, &down, -1.0, &mut brake);
-    } else if above(a, up.amax) {
-        brake.push((a - up.amax) / up.j, -up.j, None);
-    } else if below(a, up.amin) {
-        brake.push((up.amin - a) / up.j, up.j, None);
+    if above(stop, limits.max_velocity) {
+        release_curve(v, a, limits.max_velocity, limits.min_acceleration, j, 1.0, &mut brake);
+    } else if below(stop, limits.min_velocity) {
+        // Mirror image: negate the state, swap and negate the limits, negate the jerks.
+        let (vmax, amin) = (-limits.min_velocity, -limits.max_acceleration);
+        release_curve(-v, -a, vmax, amin, j, -1.0, &mut brake);
+    } else if above(a, limits.max_acceleration) {
+        brake.push(Segment::ramp((a - limits.max_acceleration) / j, -j));
+    } else if below(a, limits.min_acceleration) {
+        brake.push(Segment::ramp((limits.min_acceleration - a) / j, j));
     }
     brake
 }
 
-/// The "too fast" brake in the orientation `side` (`sign = -1` for the mirrored side).
-fn slow_down(v: f64, a: f64, side: &Side, sign: f64, brake: &mut Brake) {
-    let j = side.j;
-    let a_b = side.amin.max(-(2.0 * j * (side.vmax - side.vmin)).sqrt());
-    if a > a_b {
-        // Ramp down with -j; v reaches v_max on the way (with a <= 0) if the ramp is long enough.
-        let t_ramp = (a - a_b) / j;
-        let (_, v_ramp, _) = integrate(0.0, v, a, -j, t_ramp);
-        if v_ramp <= side.vmax {
-            // v + a t - j t²/2 = v_max, later root (after the velocity peak).
-            let disc = (a * a + 2.0 * j * (v - side.vmax)).max(0.0);
-            let t = ((a + disc.sqrt()) / j).clamp(0.0, t_ramp);
-            brake.push(t, -sign * j, None);
-        } else {
-            brake.push(t_ramp, -sign * j, None);
-            brake.push((side.vmax - v_ramp) / a_b, 0.0, Some(sign * a_b));
-        }
-    } else {
-        // a <= a_b < 0: relax the deceleration with +j; v keeps falling meanwhile.
-        let t_ramp = (a_b - a) / j;
-        let (_, v_ramp, _) = integrate(0.0, v, a, j, t_ramp);
-        if v_ramp <= side.vmax {
-            // v + a t + j t²/2 = v_max, first root; and the acceleration must be >= a_min.
-            let disc = (a * a - 2.0 * j * (v - side.vmax)).max(0.0);
-            let t_v = (-a - disc.sqrt()) / j;
-            let t_a = ((side.amin - a) / j).max(0.0);
-            brake.push(t_v.max(t_a).clamp(0.0, t_ramp), sign * j, None);
-        } else {
-            brake.push(t_ramp, sign * j, None);
-            brake.push((side.vmax - v_ramp) / a_b, 0.0, Some(sign * a_b));
-        }
+/// The "too fast" brake towards the release curve of `v_max`, in the orientation `sign`.
+fn release_curve(v: f64, a: f64, vmax: f64, amin: f64, j: f64, sign: f64, brake: &mut Brake) {
+    let trough = -(0.5 * a * a + j * (v - vmax)).max(0.0).sqrt();
+    if trough >= amin {
+        brake.push(Segment::ramp((a - trough) / j, -sign * j));
+        brake.ends_at(sign * (vmax + trough * trough / (2.0 * j)));
+        return;
     }
+    // The trough lies beyond the braking limit: reach a_min (from above with -j, or from
+    // below with +j), then hold it until v = v_max + a_min²/(2j).
+    let ramp_jerk = if a > amin { -j } else { j };
+    let t_ramp = (a - amin).abs() / j;
+    let (_, v_ramp, _) = integrate(0.0, v, a, ramp_jerk, t_ramp);
+    let v_release = vmax + amin * amin / (2.0 * j);
+    brake.push(Segment::ramp(t_ramp, sign * ramp_jerk));
+    brake.push(Segment::hold((v_release - v_ramp) / amin, sign * amin));
+    brake.ends_at(sign * v_release);
 }
 
 #[cfg(test)]
@@ -173,14 +127,26 @@ mod tests {
 
     #[test]
     fn overspeed_at_zero_acceleration() {
-        // v = v_max + 3, a = 0, j = 1, a_min = -1: ramp to -1 in 1 s (v drops 0.5), then hold
-        // until v = v_max: 2.5 s more.
+        // v = v_max + 3, a = 0, j = 1, a_min = -1: the trough sqrt(0 + 3) exceeds 1, so ramp to
+        // -1 in 1 s (v drops 0.5 to 12.5), then hold until v = 10 + 1/2: 2 s more.
         let lim = Limits::new(10.0, 1.0, 1.0);
         let b = plan(13.0, 0.0, &lim);
         assert_eq!(b.len, 2);
         let [s1, s2] = b.segments;
-        assert!((s1.t - 1.0).abs() < 1e-15 && (s2.t - 2.5).abs() < 1e-15);
+        assert!((s1.t - 1.0).abs() < 1e-15 && (s2.t - 2.0).abs() < 1e-15);
         let (_, v, a) = b.end_state(0.0, 13.0, 0.0);
-        assert!((v - 10.0).abs() < 1e-14 && (a + 1.0).abs() < 1e-15);
+        assert!((v - 10.5).abs() < 1e-14 && (a + 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn overspeed_within_the_braking_limit() {
+        // v = v_max + 0.5, a = 0, j = 1, a_min = -2: trough -sqrt(0.5), reached after sqrt(0.5)
+        // s; the release (+j for sqrt(0.5) s) then lands at (v_max, 0).
+        let lim = Limits::new(10.0, 2.0, 1.0);
+        let b = plan(10.5, 0.0, &lim);
+        assert_eq!(b.len, 1);
+        assert!((b.segments[0].t - 0.5f64.sqrt()).abs() < 1e-15);
+        let (_, v, a) = b.end_state(0.0, 10.5, 0.0);
+        assert!((v - (10.0 + a * a / 2.0)).abs() < 1e-14);
     }
 }

@@ -44,6 +44,7 @@ pub fn calculate(input: &Input) -> Result<Trajectory, TrajError> {
                 cur,
                 brake_phases.chain(main),
                 end,
+                lim,
                 ProfileKind::VelocityChange,
                 direction,
             ))
@@ -67,6 +68,7 @@ pub fn calculate(input: &Input) -> Result<Trajectory, TrajError> {
                 cur,
                 brake_phases.chain(main),
                 target,
+                lim,
                 sol.kind,
                 sol.direction,
             ))

@@ -70,11 +70,7 @@ pub(crate) fn solve(pb: &Problem) -> Option<Solution> {
     let vel = velocity::optimal(pb.v0, pb.a0, pb.vf, pb.af, pb.amax, pb.amin, pb.j)?;
     let d_vel = vel.displacement(pb.v0, pb.a0);
     if (pb.dp - d_vel).abs() <= tolerance::POSITION_ON_VELOCITY_PROFILE {
-        let none = Segment {
-            t: 0.0,
-            j: 0.0,
-            hold: None,
-        };
+        let none = Segment::EMPTY;
         let [s1, s2, s3] = vel.segments();
         return Some(Solution {
             segments: [s1, s2, s3, none, none, none, none],
@@ -96,14 +92,12 @@ pub(crate) fn solve(pb: &Problem) -> Option<Solution> {
             Direction::Up => (*pb, 1.0),
             Direction::Down => (pb.mirrored(), -1.0),
         };
-        if std::env::var("TRAJ_DEBUG").is_ok() { eprintln!("{direction:?} d_vel {d_vel} {oriented:?}"); }
         if let Some((t, _, kind)) = best_uddu(&oriented) {
             let jerks = oriented.uddu_jerks();
             let holds = oriented.uddu_holds();
             let segments = std::array::from_fn(|k| Segment {
-                t: t[k],
-                j: sign * jerks[k],
                 hold: holds[k].map(|h| sign * h),
+                ..Segment::ramp(t[k], sign * jerks[k])
             });
             return Some(Solution {
                 segments,
@@ -119,10 +113,6 @@ pub(crate) fn solve(pb: &Problem) -> Option<Solution> {
 fn best_uddu(pb: &Problem) -> Option<([f64; 7], f64, ProfileKind)> {
     let mut best: Option<([f64; 7], f64, ProfileKind)> = None;
     let mut consider = |candidate: [f64; 7], kind: ProfileKind| {
-        if std::env::var("TRAJ_DEBUG").is_ok() {
-            let (p, v, a) = pb.end_state(&candidate);
-            eprintln!("  {kind:?} {candidate:?} -> ok={} end p {:e} v {:e} a {:e}", pb.check(candidate).is_some(), p - pb.dp, v - pb.vf, a - pb.af);
-        }
         if let Some((t, total)) = pb.check(candidate) {
             if best.is_none_or(|b| total < b.1) {
                 best = Some((t, total, kind));
@@ -182,8 +172,12 @@ fn cruise(pb: &Problem, consider: &mut impl FnMut([f64; 7], ProfileKind)) {
     };
     let mut t = [rise[0], rise[1], rise[2], 0.0, fall[0], fall[1], fall[2]];
     let rest = pb.dp - end_position(pb, &t);
-    t[3] = if pb.vmax > 0.0 {
-        rest / pb.vmax
+    // The cruise runs at the velocity the rise actually ends with (v_max up to rounding):
+    // dividing by v_max instead would leave an error (v_3 - v_max) t4 that grows with the
+    // cruise length.
+    let v_cruise = pb.end_state(&[rise[0], rise[1], rise[2], 0.0, 0.0, 0.0, 0.0]).1;
+    t[3] = if pb.vmax > 0.0 && v_cruise > 0.0 {
+        rest / v_cruise
     } else if rest.abs() <= tolerance::POSITION {
         0.0 // cruising at zero velocity gains nothing
     } else {

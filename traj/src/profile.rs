@@ -10,8 +10,9 @@
 
 use crate::tolerance;
 
-/// One phase of a profile: duration, jerk, and for constant phases the exact acceleration
-/// they hold (see [`Problem::uddu_holds`]).
+/// One phase of a profile: duration, jerk, and exact values that rounding noise must not
+/// blur: the acceleration a constant phase holds (see [`Problem::uddu_holds`]) and the velocity
+/// a brake phase ends at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
     /// Duration [s].
@@ -20,6 +21,33 @@ pub struct Segment {
     pub j: f64,
     /// Exact acceleration of a constant phase, if known.
     pub hold: Option<f64>,
+    /// Exact velocity at the end of the phase, if known.
+    pub end_velocity: Option<f64>,
+}
+
+impl Segment {
+    /// An unused phase.
+    pub const EMPTY: Segment = Segment::ramp(0.0, 0.0);
+
+    /// A phase of duration `t` and jerk `j`.
+    pub const fn ramp(t: f64, j: f64) -> Self {
+        Self {
+            t,
+            j,
+            hold: None,
+            end_velocity: None,
+        }
+    }
+
+    /// A constant phase of duration `t` at the exact acceleration `a`.
+    pub const fn hold(t: f64, a: f64) -> Self {
+        Self {
+            t,
+            j: 0.0,
+            hold: Some(a),
+            end_velocity: None,
+        }
+    }
 }
 
 /// Integrates a constant-jerk phase of duration `t` from `(p, v, a)`.
@@ -32,12 +60,12 @@ pub fn integrate(p: f64, v: f64, a: f64, j: f64, t: f64) -> (f64, f64, f64) {
     )
 }
 
-/// The extreme velocities of a constant-jerk phase from `(v, a)`: the end values and, if the
-/// acceleration crosses zero inside, `v - a²/(2j)` at `t = -a/j`.
+/// The extreme velocities of a constant-jerk phase over `(0, t]`: the end value and the
+/// interior extremum, but not the start value.
 #[inline]
-pub fn velocity_range(v: f64, a: f64, j: f64, t: f64) -> (f64, f64) {
+pub fn velocity_range_after_start(v: f64, a: f64, j: f64, t: f64) -> (f64, f64) {
     let v_end = v + t * (a + t * (0.5 * j));
-    let (mut lo, mut hi) = if v <= v_end { (v, v_end) } else { (v_end, v) };
+    let (mut lo, mut hi) = (v_end, v_end);
     if j != 0.0 {
         let t_zero = -a / j;
         if t_zero > 0.0 && t_zero < t {
@@ -60,6 +88,63 @@ pub fn above(value: f64, limit: f64) -> bool {
 #[inline]
 pub fn below(value: f64, limit: f64) -> bool {
     value < limit - tolerance::LIMIT * limit.abs().max(1.0)
+}
+
+/// The velocity-limit check of a profile whose start may lie outside the velocity limits.
+///
+/// After a brake the profile starts above `v_max` (on the release curve) or below `v_min`, and
+/// its first phases bring the velocity back. Until the velocity first reaches the limit it must
+/// not move away from it (never beyond the value at the start of each phase); from then on it
+/// must stay within `[v_min, v_max]`. The start value itself is never checked: it is the given
+/// state, or the end of the previous phase, already checked.
+#[derive(Debug, Clone, Copy)]
+pub struct Recovery {
+    vmax: f64,
+    vmin: f64,
+    /// `+1` while above `v_max`, `-1` while below `v_min`, `0` once within the limits.
+    outside: f64,
+}
+
+impl Recovery {
+    /// The check for a profile starting at velocity `v0`.
+    pub fn new(v0: f64, vmax: f64, vmin: f64) -> Self {
+        let outside = if above(v0, vmax) {
+            1.0
+        } else if below(v0, vmin) {
+            -1.0
+        } else {
+            0.0
+        };
+        Self { vmax, vmin, outside }
+    }
+
+    /// Checks one phase from `(v, a)` with jerk `j` for `t`, and tracks the re-entry.
+    pub fn phase_ok(&mut self, v: f64, a: f64, j: f64, t: f64) -> bool {
+        if self.outside == 0.0 {
+            let (lo, hi) = velocity_range_after_start(v, a, j, t);
+            return !(above(hi, self.vmax) || below(lo, self.vmin));
+        }
+        // Work in the orientation where the violated limit is an upper one.
+        let s = self.outside;
+        let bound = if s > 0.0 { self.vmax } else { -self.vmin };
+        let (vs, as_, js) = (s * v, s * a, s * j);
+        let entry = crate::roots::quadratic(vs - bound, as_, 0.5 * js)
+            .as_slice()
+            .iter()
+            .copied()
+            .find(|&tau| tau > 0.0 && tau <= t);
+        let approach = entry.unwrap_or(t);
+        let (_, hi) = velocity_range_after_start(vs, as_, js, approach);
+        if above(hi, vs) {
+            return false; // moving away from the limit before coming back
+        }
+        let Some(tau) = entry else {
+            return true;
+        };
+        self.outside = 0.0;
+        let (_, v_in, a_in) = integrate(0.0, v, a, j, tau);
+        self.phase_ok(v_in, a_in, j, t - tau)
+    }
 }
 
 /// One 1-DoF position problem in "up" orientation: from `(0, v0, a0)` to `(dp, vf, af)`.
@@ -153,6 +238,7 @@ impl Problem {
         let holds = self.uddu_holds();
         let (mut p, mut v, mut a) = (0.0, self.v0, self.a0);
         let mut total = 0.0;
+        let mut recovery = Recovery::new(self.v0, self.vmax, self.vmin);
         for ((&ti, &ji), &hold) in t.iter().zip(&jerks).zip(&holds) {
             if ti == 0.0 {
                 continue;
@@ -163,14 +249,11 @@ impl Problem {
                 }
                 a = h;
             }
-            let (lo, hi) = velocity_range(v, a, ji, ti);
-            if above(hi, self.vmax) || below(lo, self.vmin) {
-                if std::env::var("TRAJ_DEBUG").is_ok() { eprintln!("    velocity {lo} {hi} at phase with t {ti} j {ji}"); }
+            if !recovery.phase_ok(v, a, ji, ti) {
                 return None;
             }
             (p, v, a) = integrate(p, v, a, ji, ti);
             if above(a, self.amax) || below(a, self.amin) {
-                if std::env::var("TRAJ_DEBUG").is_ok() { eprintln!("    acceleration {a}"); }
                 return None;
             }
             total += ti;
@@ -197,7 +280,7 @@ mod tests {
     #[test]
     fn velocity_range_sees_interior_extremum() {
         // a goes from 2 to -2 with j = -4 over 1 s: the peak is at t = 0.5, v = 0 + 2²/8.
-        let (lo, hi) = velocity_range(0.0, 2.0, -4.0, 1.0);
+        let (lo, hi) = velocity_range_after_start(0.0, 2.0, -4.0, 1.0);
         assert!((hi - 0.5).abs() < 1e-15);
         assert!(lo.abs() < 1e-15);
     }

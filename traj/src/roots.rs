@@ -258,10 +258,13 @@ mod tests {
 
     #[test]
     fn close_roots_are_separated() {
+        // Roots 1e-7 apart: |p'| at them is about 2e-7, so rounding of the coefficients
+        // (~1e-16) moves them by ~1e-9; both must still be found, in order.
         let c = from_roots(&[1.0, 1.0 + 1e-7, 3.0]);
         let found = in_interval(&c, 0.0, 4.0);
         assert_eq!(found.as_slice().len(), 3, "{:?}", found.as_slice());
-        assert!((found.as_slice()[1] - (1.0 + 1e-7)).abs() < 1e-12);
+        assert!((found.as_slice()[0] - 1.0).abs() < 1e-8);
+        assert!((found.as_slice()[1] - (1.0 + 1e-7)).abs() < 1e-8);
     }
 
     #[test]

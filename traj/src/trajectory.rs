@@ -1,10 +1,12 @@
 //! The planned trajectory: a list of constant-jerk phases, sampled at any time.
 
 use crate::input::State;
-use crate::profile::{integrate, Segment};
+use crate::limits::Limits;
+use crate::profile::{above, below, integrate, Segment};
 
-/// Largest number of phases: two brake phases plus seven profile phases.
-pub const MAX_PHASES: usize = 9;
+/// Largest number of phases: two brake phases, seven profile phases, and one more when the
+/// first profile phase is split where the state re-enters the velocity limits.
+pub const MAX_PHASES: usize = 10;
 
 /// Orientation of a profile.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -104,6 +106,7 @@ impl Trajectory {
         start: State,
         phases: impl IntoIterator<Item = (Segment, bool)>,
         end: State,
+        limits: &Limits,
         kind: ProfileKind,
         direction: Direction,
     ) -> Self {
@@ -133,14 +136,14 @@ impl Trajectory {
                 jerk,
                 duration,
             );
-            state = State::new(p, v, a);
+            state = State::new(p, seg.end_velocity.unwrap_or(v), a);
             time += duration;
             len += 1;
             if brake {
                 brake_len = len;
             }
         }
-        Self {
+        let mut trajectory = Self {
             phases: out,
             len,
             brake_len,
@@ -149,6 +152,52 @@ impl Trajectory {
             duration: time,
             kind,
             direction,
+        };
+        trajectory.mark_recovery(limits);
+        trajectory
+    }
+
+    /// Extends the brake over the start of the profile while the velocity is still outside its
+    /// limits (after a brake the profile starts on the release curve, above `v_max`), splitting
+    /// the phase in which the velocity comes back to the limit.
+    fn mark_recovery(&mut self, limits: &Limits) {
+        while self.brake_len < self.len {
+            let k = self.brake_len;
+            let ph = self.phases[k];
+            let v = ph.start.velocity;
+            let bound = if above(v, limits.max_velocity) {
+                limits.max_velocity
+            } else if below(v, limits.min_velocity) {
+                limits.min_velocity
+            } else {
+                return;
+            };
+            let (a, j) = (ph.start.acceleration, ph.jerk);
+            let entry = crate::roots::quadratic(v - bound, a, 0.5 * j)
+                .as_slice()
+                .iter()
+                .copied()
+                .find(|&tau| tau > 0.0 && tau < ph.duration);
+            self.phases[k].brake = true;
+            self.brake_len = k + 1;
+            let Some(tau) = entry else {
+                continue;
+            };
+            if self.len == MAX_PHASES {
+                return;
+            }
+            let (p, v, a, _) = ph.sample(tau);
+            self.phases.copy_within(k + 1..self.len, k + 2);
+            self.phases[k].duration = tau;
+            self.phases[k + 1] = Phase {
+                start_time: ph.start_time + tau,
+                duration: ph.duration - tau,
+                jerk: j,
+                start: State::new(p, v, a),
+                brake: false,
+            };
+            self.len += 1;
+            return;
         }
     }
 

@@ -39,9 +39,9 @@ impl VelocityProfile {
     pub(crate) fn segments(&self) -> [Segment; 3] {
         let j = self.jerk;
         [
-            Segment { t: self.t[0], j, hold: None },
-            Segment { t: self.t[1], j: 0.0, hold: Some(self.hold) },
-            Segment { t: self.t[2], j: -j, hold: None },
+            Segment::ramp(self.t[0], j),
+            Segment::hold(self.t[1], self.hold),
+            Segment::ramp(self.t[2], -j),
         ]
     }
 

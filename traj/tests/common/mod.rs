@@ -140,6 +140,128 @@ impl Gen {
     }
 }
 
+/// How the current state of a random case is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Inside the limits (no brake).
+    Inside,
+    /// Outside the limits (brake pre-trajectory first).
+    Outside,
+    /// Everything on a coarse grid (ruckig's `random-discrete`): many exact coincidences such
+    /// as `a0 = a_max`, `v0 = vf` or a zero distance, where phases vanish exactly.
+    Discrete,
+}
+
+impl Gen {
+    /// A value on the grid `step * k` within `[lo, hi]` (`lo` itself if the grid misses).
+    pub fn grid(&mut self, lo: f64, hi: f64, step: f64) -> f64 {
+        let k_lo = (lo / step).ceil() as i64;
+        let k_hi = (hi / step).floor() as i64;
+        if k_hi < k_lo {
+            return lo;
+        }
+        self.rng.random_range(k_lo..=k_hi) as f64 * step
+    }
+
+    /// Limits on a grid of 0.5.
+    pub fn grid_limits(&mut self) -> Limits {
+        let mut lim = Limits::new(
+            self.grid(0.5, 5.0, 0.5),
+            self.grid(0.5, 5.0, 0.5),
+            self.grid(0.5, 5.0, 0.5),
+        );
+        if self.chance(0.5) {
+            // Not 0: with min_velocity = 0 targets behind are unreachable (tested separately).
+            lim.min_velocity = -self.grid(0.5, 5.0, 0.5);
+        }
+        if self.chance(0.5) {
+            lim.min_acceleration = -self.grid(0.5, 5.0, 0.5);
+        }
+        lim
+    }
+
+    /// A state on a grid of 0.5 that is inside (`target = false`) or a valid target.
+    pub fn grid_state(&mut self, lim: &Limits, target: bool) -> State {
+        loop {
+            let a = self.grid(lim.min_acceleration, lim.max_acceleration, 0.5);
+            let v = self.grid(lim.min_velocity, lim.max_velocity, 0.5);
+            let s = State::new(self.grid(-5.0, 5.0, 0.5), v, a);
+            let swing = a * a / (2.0 * lim.max_jerk);
+            let ok = if target {
+                v - swing >= lim.min_velocity && v + swing <= lim.max_velocity
+            } else {
+                inside(&s, lim)
+            };
+            if ok {
+                return s;
+            }
+        }
+    }
+
+    /// A random position-interface input of the given mode.
+    pub fn position_input(&mut self, mode: Mode, scale: f64, position_sd: f64) -> Input {
+        let (lim, current, target) = self.states(mode, scale, position_sd);
+        Input::position(current, target, lim)
+    }
+
+    /// A random velocity-interface input of the given mode.
+    pub fn velocity_input(&mut self, mode: Mode, scale: f64, position_sd: f64) -> Input {
+        let (lim, current, target) = self.states(mode, scale, position_sd);
+        Input::velocity(current, target.velocity, target.acceleration, lim)
+    }
+
+    fn states(&mut self, mode: Mode, scale: f64, position_sd: f64) -> (Limits, State, State) {
+        match mode {
+            Mode::Discrete => {
+                let lim = self.grid_limits();
+                let current = self.grid_state(&lim, false);
+                let target = self.grid_state(&lim, true);
+                (lim, current, target)
+            }
+            Mode::Inside | Mode::Outside => {
+                let lim = self.limits(scale);
+                let current = if mode == Mode::Inside {
+                    self.inside_state(&lim, position_sd)
+                } else {
+                    self.outside_state(&lim, position_sd)
+                };
+                let target = self.target_state(&lim, position_sd);
+                (lim, current, target)
+            }
+        }
+    }
+}
+
+/// Checks the brake: present exactly for states outside the limits, and ending inside them.
+pub fn check_brake(input: &Input, traj: &Trajectory) -> Result<(), String> {
+    let braked = traj.brake_duration() > 0.0;
+    // Braked states must be outside; states that are not braked must be inside up to the limit
+    // tolerance (a generated boundary state may be outside by an ulp).
+    if (braked && inside(&input.current, &input.limits))
+        || (!braked && !inside_tolerant(&input.current, &input.limits))
+    {
+        return Err(format!("brake {braked} for current state {:?}", input.current));
+    }
+    if braked {
+        let s = traj.state_at(traj.brake_duration());
+        if !inside_tolerant(&s, &input.limits) {
+            return Err(format!("brake ends outside the limits at {s:?}"));
+        }
+    }
+    Ok(())
+}
+
+/// [`inside`] with the limit tolerance.
+pub fn inside_tolerant(s: &State, lim: &Limits) -> bool {
+    let (v, a, j) = (s.velocity, s.acceleration, lim.max_jerk);
+    let up = if a > 0.0 { v + a * a / (2.0 * j) } else { v };
+    let down = if a < 0.0 { v - a * a / (2.0 * j) } else { v };
+    !exceeds(a, lim.max_acceleration)
+        && !under(a, lim.min_acceleration)
+        && !exceeds(up, lim.max_velocity)
+        && !under(down, lim.min_velocity)
+}
+
 /// Independent membership test of the forward safe set.
 pub fn inside(s: &State, lim: &Limits) -> bool {
     let (v, a, j) = (s.velocity, s.acceleration, lim.max_jerk);
@@ -263,11 +385,11 @@ pub fn check_end(traj: &Trajectory, target: &Target) -> Result<(), String> {
     Ok(())
 }
 
-/// Re-plans from the state at a random time and compares duration and remainder.
+/// Re-plans from the state at a random time (the brake included: re-planning mid-brake
+/// continues the same brake) and compares the duration and the remainder.
 pub fn check_replan(input: &Input, traj: &Trajectory, gen: &mut Gen) -> Result<f64, String> {
     let d = traj.duration();
-    let brake = traj.brake_duration();
-    let t = gen.uniform(brake, d.max(brake));
+    let t = gen.uniform(0.0, d);
     let mut again = *input;
     again.current = traj.state_at(t);
     let second = calculate(&again).map_err(|e| format!("re-plan at t = {t} failed: {e}"))?;
