@@ -83,7 +83,15 @@ pub(crate) fn plan(v: f64, a: f64, limits: &Limits) -> Brake {
     let stop = v + a * a.abs() / (2.0 * j);
     let mut brake = Brake::default();
     if above(stop, limits.max_velocity) {
-        release_curve(v, a, limits.max_velocity, limits.min_acceleration, j, 1.0, &mut brake);
+        release_curve(
+            v,
+            a,
+            limits.max_velocity,
+            limits.min_acceleration,
+            j,
+            1.0,
+            &mut brake,
+        );
     } else if below(stop, limits.min_velocity) {
         // Mirror image: negate the state, swap and negate the limits, negate the jerks.
         let (vmax, amin) = (-limits.min_velocity, -limits.max_acceleration);

@@ -5,29 +5,29 @@ use std::fmt;
 /// The input field an error refers to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Field {
-    /// `Input::current.position` [m].
+    /// `Input::current.position` (m).
     CurrentPosition,
-    /// `Input::current.velocity` [m/s].
+    /// `Input::current.velocity` (m/s).
     CurrentVelocity,
-    /// `Input::current.acceleration` [m/s²].
+    /// `Input::current.acceleration` (m/s²).
     CurrentAcceleration,
-    /// The target position [m] (position interface only).
+    /// The target position (m) (position interface only).
     TargetPosition,
-    /// The target velocity [m/s].
+    /// The target velocity (m/s).
     TargetVelocity,
-    /// The target acceleration [m/s²].
+    /// The target acceleration (m/s²).
     TargetAcceleration,
-    /// `Limits::max_velocity` [m/s].
+    /// `Limits::max_velocity` (m/s).
     MaxVelocity,
-    /// `Limits::min_velocity` [m/s].
+    /// `Limits::min_velocity` (m/s).
     MinVelocity,
-    /// `Limits::max_acceleration` [m/s²].
+    /// `Limits::max_acceleration` (m/s²).
     MaxAcceleration,
-    /// `Limits::min_acceleration` [m/s²].
+    /// `Limits::min_acceleration` (m/s²).
     MinAcceleration,
-    /// `Limits::max_jerk` [m/s³].
+    /// `Limits::max_jerk` (m/s³).
     MaxJerk,
-    /// The cycle time of an [`Otg`](crate::Otg) [s].
+    /// The cycle time of an [`Otg`](crate::Otg) (s).
     CycleTime,
 }
 

@@ -8,11 +8,11 @@ use crate::tolerance;
 /// the path-following driver the position is the distance along the path).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct State {
-    /// Position [m].
+    /// Position (m).
     pub position: f64,
-    /// Velocity [m/s].
+    /// Velocity (m/s).
     pub velocity: f64,
-    /// Acceleration [m/s²].
+    /// Acceleration (m/s²).
     pub acceleration: f64,
 }
 
@@ -34,9 +34,9 @@ pub enum Target {
     Position(State),
     /// Velocity interface: reach a velocity and an acceleration; the position is free.
     Velocity {
-        /// Target velocity [m/s].
+        /// Target velocity (m/s).
         velocity: f64,
-        /// Target acceleration [m/s²].
+        /// Target acceleration (m/s²).
         acceleration: f64,
     },
 }
@@ -132,10 +132,24 @@ impl Input {
         // a_f²/(2 j_max) meanwhile: against the sign of a_f before the target, with it after.
         let swing = af * af / (2.0 * lim.max_jerk);
         let (low, high) = (vf - swing, vf + swing);
-        let (before_high, after_high) = if af < 0.0 { ("before", "after") } else { ("after", "before") };
+        let (before_high, after_high) = if af < 0.0 {
+            ("before", "after")
+        } else {
+            ("after", "before")
+        };
         for (extreme, limit, violated, when) in [
-            (high, lim.max_velocity, target_above(high, lim.max_velocity), before_high),
-            (low, lim.min_velocity, target_above(lim.min_velocity, low), after_high),
+            (
+                high,
+                lim.max_velocity,
+                target_above(high, lim.max_velocity),
+                before_high,
+            ),
+            (
+                low,
+                lim.min_velocity,
+                target_above(lim.min_velocity, low),
+                after_high,
+            ),
         ] {
             if violated && af != 0.0 {
                 return Err(TrajError::TargetAccelerationTooLarge {

@@ -2,8 +2,8 @@
 //! style of ruckig (Berscheid & Kröger, "Jerk-limited Real-time Trajectory Generation with
 //! Arbitrary Target States", RSS 2021). Written from the equations, not from ruckig's code.
 //!
-//! In tracksim the degree of freedom is the distance along the path: position = distance [m],
-//! velocity = vehicle speed [m/s], then acceleration and jerk. The path-following driver uses
+//! In tracksim the degree of freedom is the distance along the path: position = distance (m),
+//! velocity = vehicle speed (m/s), then acceleration and jerk. The path-following driver uses
 //! it to shape speed targets.
 //!
 //! # Problem

@@ -16,16 +16,16 @@ pub const MAX_MAGNITUDE: f64 = 1e9;
 /// `min_velocity = 0.0` forbids reversing. The jerk limit is symmetric.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
-    /// Largest velocity, `> 0` [m/s].
+    /// Largest velocity, `> 0` (m/s).
     pub max_velocity: f64,
-    /// Smallest (most negative) velocity, `<= 0` [m/s]. [`Limits::new`] sets `-max_velocity`.
+    /// Smallest (most negative) velocity, `<= 0` (m/s). [`Limits::new`] sets `-max_velocity`.
     pub min_velocity: f64,
-    /// Largest acceleration, `> 0` [m/s²].
+    /// Largest acceleration, `> 0` (m/s²).
     pub max_acceleration: f64,
-    /// Smallest (most negative, braking) acceleration, `< 0` [m/s²]. [`Limits::new`] sets
+    /// Smallest (most negative, braking) acceleration, `< 0` (m/s²). [`Limits::new`] sets
     /// `-max_acceleration`.
     pub min_acceleration: f64,
-    /// Largest magnitude of the jerk, `> 0` [m/s³].
+    /// Largest magnitude of the jerk, `> 0` (m/s³).
     pub max_jerk: f64,
 }
 
@@ -88,7 +88,6 @@ impl Limits {
         }
         Ok(())
     }
-
 }
 
 /// Rejects non-finite and too large values.

@@ -55,7 +55,7 @@ pub struct Otg {
 }
 
 impl Otg {
-    /// A generator with cycle time `dt` [s] (finite and positive).
+    /// A generator with cycle time `dt` (s) (finite and positive).
     pub fn new(dt: f64) -> Result<Self, TrajError> {
         check_value(Field::CycleTime, dt)?;
         if dt <= 0.0 {
@@ -73,7 +73,7 @@ impl Otg {
         })
     }
 
-    /// The cycle time [s].
+    /// The cycle time (s).
     pub fn cycle_time(&self) -> f64 {
         self.dt
     }
@@ -113,12 +113,12 @@ impl Otg {
         self.plan.as_ref().map(|(_, t)| t)
     }
 
-    /// Time since the trajectory was (re-)planned [s], at the last returned state.
+    /// Time since the trajectory was (re-)planned (s), at the last returned state.
     pub fn time(&self) -> f64 {
         self.steps as f64 * self.dt
     }
 
-    /// Jerk at the last returned state [m/s³].
+    /// Jerk at the last returned state (m/s³).
     pub fn jerk(&self) -> f64 {
         self.jerk
     }

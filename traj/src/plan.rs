@@ -32,7 +32,8 @@ pub fn calculate(input: &Input) -> Result<Trajectory, TrajError> {
     };
     match input.target {
         Target::Velocity { .. } => {
-            let prof = velocity::optimal(v, a, vf, af, amax, amin, j).ok_or(no_profile(f64::NAN))?;
+            let prof =
+                velocity::optimal(v, a, vf, af, amax, amin, j).ok_or(no_profile(f64::NAN))?;
             let end = State::new(p + prof.displacement(v, a), vf, af);
             let main = prof.segments().into_iter().map(|seg| (seg, false));
             let direction = if prof.jerk > 0.0 {

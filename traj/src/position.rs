@@ -44,7 +44,7 @@
 //!   `d⁴ + 2(w0 + wf) d² - 4 E d - c² = 0`, `x = (c/d + d)/2`, `z = (c/d - d)/2`.
 //!
 //! Every real root in the admissible interval becomes a candidate, is validated
-//! ([`Problem::check`]: non-negative durations, limits including velocity extrema inside
+//! (`Problem::check`: non-negative durations, limits including velocity extrema inside
 //! phases, end state within the guaranteed tolerances) and the shortest valid one wins.
 
 use crate::profile::{Problem, Segment};
@@ -157,6 +157,29 @@ fn widen(span: f64) -> f64 {
     tolerance::ROOT_INTERVAL * span.abs().max(f64::MIN_POSITIVE)
 }
 
+/// Calls `f(lo, hi)` for the parts of `[lo, hi]` (widened by `pad`) where `x² >= q`.
+fn for_square_at_least(lo: f64, hi: f64, q: f64, pad: f64, mut f: impl FnMut(f64, f64)) {
+    if q <= 0.0 {
+        if lo <= hi + 2.0 * pad {
+            f(lo - pad, hi + pad);
+        }
+        return;
+    }
+    let r = q.sqrt();
+    if r <= pad {
+        f(lo - pad, hi + pad);
+        return;
+    }
+    let (lo1, hi1) = (lo, hi.min(-r));
+    let (lo2, hi2) = (lo.max(r), hi);
+    if lo1 <= hi1 + 2.0 * pad {
+        f(lo1 - pad, hi1 + pad);
+    }
+    if lo2 <= hi2 + 2.0 * pad {
+        f(lo2 - pad, hi2 + pad);
+    }
+}
+
 /// End position of the UDDU profile with durations `t` (no checks; negative `t` allowed).
 fn end_position(pb: &Problem, t: &[f64; 7]) -> f64 {
     pb.end_state(t).0
@@ -175,7 +198,9 @@ fn cruise(pb: &Problem, consider: &mut impl FnMut([f64; 7], ProfileKind)) {
     // The cruise runs at the velocity the rise actually ends with (v_max up to rounding):
     // dividing by v_max instead would leave an error (v_3 - v_max) t4 that grows with the
     // cruise length.
-    let v_cruise = pb.end_state(&[rise[0], rise[1], rise[2], 0.0, 0.0, 0.0, 0.0]).1;
+    let v_cruise = pb
+        .end_state(&[rise[0], rise[1], rise[2], 0.0, 0.0, 0.0, 0.0])
+        .1;
     t[3] = if pb.vmax > 0.0 && v_cruise > 0.0 {
         rest / v_cruise
     } else if rest.abs() <= tolerance::POSITION {
@@ -197,8 +222,9 @@ fn both_accelerations(pb: &Problem, consider: &mut impl FnMut([f64; 7], ProfileK
     }
     let terms = Terms::new(pb);
     // Velocity balance: a_max t2 + a_min t6 = r.
-    let r = terms.dv - ((amax * amax - a0 * a0) + (amax * amax - amin * amin) + (af * af - amin * amin))
-        / (2.0 * j);
+    let r = terms.dv
+        - ((amax * amax - a0 * a0) + (amax * amax - amin * amin) + (af * af - amin * amin))
+            / (2.0 * j);
     let profile = |t2: f64| [t1, t2, t3, 0.0, 0.0, (r - amax * t2) / amin, t7];
     let quad = -amax * (amax - amin) / (2.0 * amin);
     let lin = -(amax - amin) * (2.0 * amax * amax - amax * amin + terms.w0) / (2.0 * amin * j);
@@ -218,13 +244,17 @@ fn first_acceleration(pb: &Problem, consider: &mut impl FnMut([f64; 7], ProfileK
     let Terms { dv, w0, wf, e } = Terms::new(pb);
     let c0 = 0.5 * amax * amax * (w0 + wf) - 2.0 * amax * e + 0.25 * (wf * wf - w0 * w0);
     let coefficients = [c0, -2.0 * amax * wf, amax * amax + wf, -2.0 * amax, 1.0];
-    let hi = af.min(amax);
     let pad = widen(amax - amin);
-    for &z in roots::in_interval(&coefficients, amin - pad, hi + pad).as_slice() {
-        let t2 = (dv - (2.0 * amax * amax - a0 * a0 + af * af - 2.0 * z * z) / (2.0 * j)) / amax;
-        let t = [t1, t2, (amax - z) / j, 0.0, 0.0, 0.0, (af - z) / j];
-        consider(t, ProfileKind::FirstAcceleration);
-    }
+    // t2 >= 0 needs z² >= (2 a_max² - a0² + af² - 2 j Δv)/2.
+    let q = 0.5 * (2.0 * amax * amax - a0 * a0 + af * af - 2.0 * j * dv);
+    for_square_at_least(amin, af.min(amax), q, pad, |lo, hi| {
+        for &z in roots::in_interval(&coefficients, lo, hi).as_slice() {
+            let t2 =
+                (dv - (2.0 * amax * amax - a0 * a0 + af * af - 2.0 * z * z) / (2.0 * j)) / amax;
+            let t = [t1, t2, (amax - z) / j, 0.0, 0.0, 0.0, (af - z) / j];
+            consider(t, ProfileKind::FirstAcceleration);
+        }
+    });
 }
 
 /// Plateau at `a_min` (phase 6) only; the unknown is the peak acceleration `x`.
@@ -237,13 +267,17 @@ fn second_acceleration(pb: &Problem, consider: &mut impl FnMut([f64; 7], Profile
     let Terms { dv, w0, wf, e } = Terms::new(pb);
     let c0 = 0.5 * amin * amin * (w0 + wf) + 2.0 * amin * e + 0.25 * (w0 * w0 - wf * wf);
     let coefficients = [c0, -2.0 * amin * w0, amin * amin + w0, -2.0 * amin, 1.0];
-    let lo = a0.max(amin);
     let pad = widen(amax - amin);
-    for &x in roots::in_interval(&coefficients, lo - pad, amax + pad).as_slice() {
-        let t6 = (dv - (2.0 * x * x - a0 * a0 - 2.0 * amin * amin + af * af) / (2.0 * j)) / amin;
-        let t = [(x - a0) / j, 0.0, (x - amin) / j, 0.0, 0.0, t6, t7];
-        consider(t, ProfileKind::SecondAcceleration);
-    }
+    // t6 >= 0 (with a_min < 0) needs x² >= (2 j Δv + a0² + 2 a_min² - af²)/2.
+    let q = 0.5 * (2.0 * j * dv + a0 * a0 + 2.0 * amin * amin - af * af);
+    for_square_at_least(a0.max(amin), amax, q, pad, |lo, hi| {
+        for &x in roots::in_interval(&coefficients, lo, hi).as_slice() {
+            let t6 =
+                (dv - (2.0 * x * x - a0 * a0 - 2.0 * amin * amin + af * af) / (2.0 * j)) / amin;
+            let t = [(x - a0) / j, 0.0, (x - amin) / j, 0.0, 0.0, t6, t7];
+            consider(t, ProfileKind::SecondAcceleration);
+        }
+    });
 }
 
 /// No plateau: jerk `+j, -j, +j`; the unknown is `d = x - z`.
@@ -252,8 +286,23 @@ fn no_limit(pb: &Problem, consider: &mut impl FnMut([f64; 7], ProfileKind)) {
     let Terms { dv, w0, wf, e } = Terms::new(pb);
     let c = j * dv + 0.5 * (a0 * a0 - af * af);
     let coefficients = [-c * c, -4.0 * e, 2.0 * (w0 + wf), 0.0, 1.0];
+    // Admissible d: x = (c/d + d)/2 <= a_max means d² - 2 a_max d + c <= 0, and
+    // z = (c/d - d)/2 >= a_min means d² + 2 a_min d - c <= 0; both bound d to an interval
+    // (between the roots of the quadratic), within (0, a_max - a_min].
     let span = amax - amin;
-    for &d in roots::in_interval(&coefficients, 0.0, span + widen(span)).as_slice() {
+    let pad = widen(span);
+    let noise = tolerance::ROOT_INTERVAL * (amax * amax + amin * amin + c.abs());
+    let (gx, gz) = (amax * amax - c, amin * amin + c);
+    if gx < -noise || gz < -noise {
+        return;
+    }
+    let (rx, rz) = (gx.max(0.0).sqrt(), gz.max(0.0).sqrt());
+    let lo = (amax - rx).max(-amin - rz).max(0.0);
+    let hi = (amax + rx).min(-amin + rz).min(span);
+    if lo > hi + 2.0 * pad {
+        return;
+    }
+    for &d in roots::in_interval(&coefficients, lo - pad, hi + pad).as_slice() {
         if d <= 0.0 {
             continue;
         }
@@ -261,5 +310,82 @@ fn no_limit(pb: &Problem, consider: &mut impl FnMut([f64; 7], ProfileKind)) {
         let z = 0.5 * (c / d - d);
         let t = [(x - a0) / j, 0.0, d / j, 0.0, 0.0, 0.0, (af - z) / j];
         consider(t, ProfileKind::NoLimit);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// A random problem with start and target states within the limits.
+    fn problem(rng: &mut ChaCha8Rng) -> Problem {
+        let (vmax, amax, j) = (
+            rng.random_range(0.1..10.0),
+            rng.random_range(0.1..10.0),
+            rng.random_range(0.1..10.0),
+        );
+        let vmin = if rng.random_bool(0.5) {
+            -vmax
+        } else {
+            -rng.random_range(0.1..10.0)
+        };
+        let amin = if rng.random_bool(0.5) {
+            -amax
+        } else {
+            -rng.random_range(0.1..10.0)
+        };
+        let mut state = |both: bool| loop {
+            let a: f64 = rng.random_range(amin..amax);
+            let swing = a * a / (2.0 * j);
+            let hi = if a > 0.0 || both { vmax - swing } else { vmax };
+            let lo = if a < 0.0 || both { vmin + swing } else { vmin };
+            if lo < hi {
+                return (rng.random_range(lo..hi), a);
+            }
+        };
+        let (v0, a0) = state(false);
+        let (vf, af) = state(true);
+        let dp = 8.0 * (rng.random::<f64>() - 0.5);
+        Problem {
+            v0,
+            a0,
+            vf,
+            af,
+            dp,
+            vmax,
+            vmin,
+            amax,
+            amin,
+            j,
+        }
+    }
+
+    /// The choice of the family by `Δp` against the displacement of the velocity-optimal profile
+    /// (UDDU reaches farther first, DUUD nearer) never misses a shorter profile of the other
+    /// family: compared with solving both families on 200 000 random problems (or
+    /// `TRAJ_RANDOM_CASES`).
+    #[test]
+    fn family_choice_matches_exhaustive_search() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let n = std::env::var("TRAJ_RANDOM_CASES")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(200_000);
+        for _ in 0..n {
+            let pb = problem(&mut rng);
+            let chosen = solve(&pb).expect("solvable");
+            let total: f64 = chosen.segments.iter().map(|s| s.t).sum();
+            let up = best_uddu(&pb).map(|b| b.1);
+            let down = best_uddu(&pb.mirrored()).map(|b| b.1);
+            let best = up
+                .unwrap_or(f64::INFINITY)
+                .min(down.unwrap_or(f64::INFINITY));
+            assert!(
+                total <= best * (1.0 + 1e-12) + 1e-12,
+                "{pb:?}: chosen {total} but exhaustive {best}"
+            );
+        }
     }
 }

@@ -15,9 +15,9 @@ use crate::tolerance;
 /// a brake phase ends at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
-    /// Duration [s].
+    /// Duration (s).
     pub t: f64,
-    /// Jerk [m/s³].
+    /// Jerk (m/s³).
     pub j: f64,
     /// Exact acceleration of a constant phase, if known.
     pub hold: Option<f64>,
@@ -115,7 +115,11 @@ impl Recovery {
         } else {
             0.0
         };
-        Self { vmax, vmin, outside }
+        Self {
+            vmax,
+            vmin,
+            outside,
+        }
     }
 
     /// Checks one phase from `(v, a)` with jerk `j` for `t`, and tracks the re-entry.
@@ -205,7 +209,15 @@ impl Problem {
     /// beyond the limit. So constant phases start from their exact acceleration instead
     /// (a jump of rounding size, checked to be below [`tolerance::ACCELERATION`]).
     pub fn uddu_holds(&self) -> [Option<f64>; 7] {
-        [None, Some(self.amax), None, Some(0.0), None, Some(self.amin), None]
+        [
+            None,
+            Some(self.amax),
+            None,
+            Some(0.0),
+            None,
+            Some(self.amin),
+            None,
+        ]
     }
 
     /// End state of the UDDU profile with durations `t`, constant phases snapped to their
@@ -229,8 +241,8 @@ impl Problem {
     /// durations and the total duration.
     pub fn check(&self, mut t: [f64; 7]) -> Option<([f64; 7], f64)> {
         for ti in t.iter_mut() {
-            if !(*ti >= -tolerance::DURATION) {
-                return None; // also rejects NaN
+            if ti.is_nan() || *ti < -tolerance::DURATION {
+                return None;
             }
             *ti = ti.max(0.0);
         }

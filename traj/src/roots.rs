@@ -133,6 +133,11 @@ fn solve_monotone(c: &[f64], mut a: f64, mut b: f64, fa: f64, fb: f64) -> f64 {
             b = x;
         }
         let newton = x - f / df;
+        // Converged: the Newton step is down to the rounding of x (it may land exactly on the
+        // bracket end just moved to x, which must not trigger a bisection step).
+        if (newton - x).abs() <= 2.0 * f64::EPSILON * x.abs() {
+            return x;
+        }
         let slow = (2.0 * f).abs() > (last_step * df).abs();
         let next = if newton > a && newton < b && !slow {
             newton
@@ -140,7 +145,11 @@ fn solve_monotone(c: &[f64], mut a: f64, mut b: f64, fa: f64, fb: f64) -> f64 {
             0.5 * (a + b)
         };
         last_step = next - x;
-        if next == x || b - a <= 2.0 * f64::EPSILON * a.abs().max(b.abs()) {
+        // Converged when the step is down to rounding of x (Newton then dithers by an ulp
+        // instead of reaching a fixed point), or when the bracket is.
+        if last_step.abs() <= 2.0 * f64::EPSILON * next.abs()
+            || b - a <= 2.0 * f64::EPSILON * a.abs().max(b.abs())
+        {
             return next;
         }
         x = next;
@@ -152,7 +161,7 @@ fn solve_monotone(c: &[f64], mut a: f64, mut b: f64, fa: f64, fb: f64) -> f64 {
 /// most 4, leading coefficient non-zero) inside `[lo, hi]`, in increasing order.
 pub(crate) fn in_interval(c: &[f64], lo: f64, hi: f64) -> Roots {
     let mut out = Roots::new();
-    if c.is_empty() || !(lo <= hi) {
+    if c.is_empty() || lo.is_nan() || hi.is_nan() || lo > hi {
         return out;
     }
     let degree = c.len() - 1;
@@ -238,7 +247,8 @@ mod tests {
     fn interval_restricts_roots() {
         let c = from_roots(&[-3.0, -0.5, 0.25, 2.0]);
         let found = in_interval(&c, 0.0, 1.0);
-        assert_eq!(found.as_slice(), &[0.25]);
+        assert_eq!(found.as_slice().len(), 1);
+        assert!((found.as_slice()[0] - 0.25).abs() < 1e-15);
     }
 
     #[test]

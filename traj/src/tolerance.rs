@@ -5,14 +5,14 @@
 //! acceleration; limits are exceeded by at most [`LIMIT`] (relative, plus the same absolute
 //! amount near zero) outside the brake pre-trajectory.
 
-/// Guaranteed end-position accuracy [m] (ruckig's figure). A candidate profile whose integrated
+/// Guaranteed end-position accuracy (m) (ruckig's figure). A candidate profile whose integrated
 /// end position misses the target by more is rejected.
 pub const POSITION: f64 = 1e-8;
 
-/// Guaranteed end-velocity accuracy [m/s] (ruckig's figure).
+/// Guaranteed end-velocity accuracy (m/s) (ruckig's figure).
 pub const VELOCITY: f64 = 1e-8;
 
-/// Guaranteed end-acceleration accuracy [m/s²] (ruckig's figure). The acceleration is
+/// Guaranteed end-acceleration accuracy (m/s²) (ruckig's figure). The acceleration is
 /// piecewise linear with slopes ±j, so its end error is j times the clamping error of the phase
 /// durations, which [`DURATION`] keeps far below this.
 pub const ACCELERATION: f64 = 1e-10;
@@ -21,13 +21,13 @@ pub const ACCELERATION: f64 = 1e-10;
 /// rounding of the closed-form phase durations. The random suites check 1e-12.
 pub const LIMIT: f64 = 1e-13;
 
-/// Phase durations computed as slightly negative (down to `-DURATION` [s]) are rounding noise of
+/// Phase durations computed as slightly negative (down to `-DURATION` (s)) are rounding noise of
 /// a phase that vanishes at a case boundary and are clamped to zero. Clamping moves the end
 /// state by at most `j * DURATION` in acceleration, well inside [`ACCELERATION`] for
 /// jerk limits below 1e3.
 pub const DURATION: f64 = 1e-13;
 
-/// Position mismatch [m] below which the velocity-optimal profile is accepted as the answer of
+/// Position mismatch (m) below which the velocity-optimal profile is accepted as the answer of
 /// the position interface (the target lies on it): a tenth of [`POSITION`].
 pub const POSITION_ON_VELOCITY_PROFILE: f64 = 1e-9;
 

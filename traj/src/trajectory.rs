@@ -38,11 +38,11 @@ pub enum ProfileKind {
 /// One constant-jerk phase.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Phase {
-    /// Time at which the phase starts [s].
+    /// Time at which the phase starts (s).
     pub start_time: f64,
-    /// Duration [s], `> 0`.
+    /// Duration (s), `> 0`.
     pub duration: f64,
-    /// Jerk during the phase [m/s³].
+    /// Jerk during the phase (m/s³).
     pub jerk: f64,
     /// State at the start of the phase.
     pub start: State,
@@ -68,13 +68,13 @@ impl Phase {
 /// Extreme positions reached over `[0, duration]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PositionExtrema {
-    /// Smallest position [m].
+    /// Smallest position (m).
     pub min: f64,
-    /// Time at which it is reached [s].
+    /// Time at which it is reached (s).
     pub time_of_min: f64,
-    /// Largest position [m].
+    /// Largest position (m).
     pub max: f64,
-    /// Time at which it is reached [s].
+    /// Time at which it is reached (s).
     pub time_of_max: f64,
 }
 
@@ -116,7 +116,7 @@ impl Trajectory {
         let mut state = start;
         for (seg, brake) in phases {
             let (duration, jerk) = (seg.t, seg.j);
-            if !(duration > 0.0) || len == MAX_PHASES {
+            if duration.is_nan() || duration <= 0.0 || len == MAX_PHASES {
                 continue;
             }
             if let Some(hold) = seg.hold {
@@ -201,12 +201,12 @@ impl Trajectory {
         }
     }
 
-    /// Total duration [s], brake included.
+    /// Total duration (s), brake included.
     pub fn duration(&self) -> f64 {
         self.duration
     }
 
-    /// Duration of the brake pre-trajectory [s] (zero when the start state was within limits).
+    /// Duration of the brake pre-trajectory (s) (zero when the start state was within limits).
     pub fn brake_duration(&self) -> f64 {
         self.phases[..self.brake_len]
             .iter()
@@ -249,7 +249,13 @@ impl Trajectory {
         }
         if t >= self.duration {
             let s = self.end;
-            let (p, v, a) = integrate(s.position, s.velocity, s.acceleration, 0.0, t - self.duration);
+            let (p, v, a) = integrate(
+                s.position,
+                s.velocity,
+                s.acceleration,
+                0.0,
+                t - self.duration,
+            );
             return (p, v, a, 0.0);
         }
         // Last phase starting at or before t (there is one: t < duration implies len > 0).
@@ -293,7 +299,10 @@ impl Trajectory {
                     visit(phase.sample(tau).0, phase.start_time + tau);
                 }
             }
-            visit(phase.sample(phase.duration).0, phase.start_time + phase.duration);
+            visit(
+                phase.sample(phase.duration).0,
+                phase.start_time + phase.duration,
+            );
         }
         visit(self.end.position, self.duration);
         ext

@@ -21,7 +21,7 @@ use crate::tolerance;
 /// A velocity change: durations of the phases with jerks `[jerk, 0, -jerk]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct VelocityProfile {
-    /// Phase durations [s].
+    /// Phase durations (s).
     pub(crate) t: [f64; 3],
     /// Jerk of the first phase: `+j` for "up", `-j` for "down".
     pub(crate) jerk: f64,

@@ -50,7 +50,12 @@ fn velocity_braking_uses_the_separate_braking_limit() {
     let t = velocity(State::new(0.0, 10.0, 0.0), 0.0, 0.0, lim);
     close(t.duration(), 4.5, 1e-14);
     assert_eq!(t.direction(), Direction::Down);
-    let t = velocity(State::new(0.0, 10.0, 0.0), 0.0, 0.0, Limits::new(20.0, 1.0, 2.0));
+    let t = velocity(
+        State::new(0.0, 10.0, 0.0),
+        0.0,
+        0.0,
+        Limits::new(20.0, 1.0, 2.0),
+    );
     close(t.duration(), 10.5, 1e-13);
 }
 
@@ -58,7 +63,12 @@ fn velocity_braking_uses_the_separate_braking_limit() {
 fn velocity_from_an_initial_acceleration() {
     // From (v, a) = (0, 1) to 1.5 m/s, j = 1: x² = j Δv + a0²/2 = 2, t1 = x - 1, t3 = x:
     // T = 2 sqrt(2) - 1.
-    let t = velocity(State::new(0.0, 0.0, 1.0), 1.5, 0.0, Limits::new(10.0, 10.0, 1.0));
+    let t = velocity(
+        State::new(0.0, 0.0, 1.0),
+        1.5,
+        0.0,
+        Limits::new(10.0, 10.0, 1.0),
+    );
     close(t.duration(), 2.0 * 2f64.sqrt() - 1.0, 1e-14);
 }
 
@@ -75,11 +85,19 @@ fn position_rest_to_rest_without_limits() {
     // Jerk +j τ, -j 2τ, +j τ: peak velocity j τ² at the midpoint, and by symmetry the distance
     // is that times T/2 = 2τ: D = 2 j τ³, so T = 4 (D/(2j))^(1/3). D = 1, j = 1:
     // T = 4 / 2^(1/3) = 3.1748.
-    let t = position(REST, State::new(1.0, 0.0, 0.0), Limits::new(10.0, 10.0, 1.0));
+    let t = position(
+        REST,
+        State::new(1.0, 0.0, 0.0),
+        Limits::new(10.0, 10.0, 1.0),
+    );
     close(t.duration(), 4.0 * 0.5f64.cbrt(), 1e-12);
     assert_eq!(t.kind(), ProfileKind::NoLimit);
     // The mirror image takes as long.
-    let t = position(REST, State::new(-1.0, 0.0, 0.0), Limits::new(10.0, 10.0, 1.0));
+    let t = position(
+        REST,
+        State::new(-1.0, 0.0, 0.0),
+        Limits::new(10.0, 10.0, 1.0),
+    );
     close(t.duration(), 4.0 * 0.5f64.cbrt(), 1e-12);
     assert_eq!(t.direction(), Direction::Down);
 }
@@ -90,7 +108,11 @@ fn position_rest_to_rest_reaching_amax() {
     // T = 2 (2τ + t2), distance (symmetric S-curves) D = a_max (τ + t2)(2τ + t2).
     // So t2² + 3τ t2 + 2τ² - D/a_max = 0, t2 = (-3τ + sqrt(τ² + 4 D/a_max))/2.
     // D = 10, a_max = j = 1 (τ = 1): t2 = (sqrt(41) - 3)/2, T = 1 + sqrt(41) = 7.4031.
-    let t = position(REST, State::new(10.0, 0.0, 0.0), Limits::new(10.0, 1.0, 1.0));
+    let t = position(
+        REST,
+        State::new(10.0, 0.0, 0.0),
+        Limits::new(10.0, 1.0, 1.0),
+    );
     close(t.duration(), 1.0 + 41f64.sqrt(), 1e-12);
     assert_eq!(t.kind(), ProfileKind::BothAccelerations);
 }
@@ -100,7 +122,11 @@ fn position_rest_to_rest_reaching_vmax() {
     // Velocity changes 0 -> v_max -> 0 of T_r = 2 sqrt(v_max/j) each (peak sqrt(j v_max) = 1
     // < a_max), covering v_max T_r together; the cruise covers the rest:
     // T = 2 T_r + (D - v_max T_r)/v_max = T_r + D/v_max. v_max = 1, j = 1, D = 10: T = 12.
-    let t = position(REST, State::new(10.0, 0.0, 0.0), Limits::new(1.0, 10.0, 1.0));
+    let t = position(
+        REST,
+        State::new(10.0, 0.0, 0.0),
+        Limits::new(1.0, 10.0, 1.0),
+    );
     close(t.duration(), 12.0, 1e-12);
     assert_eq!(t.kind(), ProfileKind::Cruise);
 }
@@ -146,14 +172,24 @@ fn overspeed_brake_then_release_is_the_velocity_optimum() {
     // -1.73 exceeds a_min = -1, so -j for 1 s, hold -1 until v = v_max + 1/2 (2 s); the profile
     // then releases (+j, 1 s) onto (10, 0). Total 4 s = (13 - 10)/1 + 1/1, the time-optimal
     // velocity change 13 -> 10; all of it is above v_max, so all of it counts as brake.
-    let t = velocity(State::new(0.0, 13.0, 0.0), 10.0, 0.0, Limits::new(10.0, 1.0, 1.0));
+    let t = velocity(
+        State::new(0.0, 13.0, 0.0),
+        10.0,
+        0.0,
+        Limits::new(10.0, 1.0, 1.0),
+    );
     close(t.duration(), 4.0, 1e-14);
     close(t.brake_duration(), 4.0, 1e-14);
     assert!(t.phases().iter().all(|p| p.brake));
     // To a lower target the profile keeps braking instead of releasing at v_max:
     // 13 -> 5 takes 8/1 + 1 = 9 s, the brake part ends where v passes 10 (after 3.5 s:
     // 1 s ramp losing 0.5, then 2.5 s at -1).
-    let t = velocity(State::new(0.0, 13.0, 0.0), 5.0, 0.0, Limits::new(10.0, 1.0, 1.0));
+    let t = velocity(
+        State::new(0.0, 13.0, 0.0),
+        5.0,
+        0.0,
+        Limits::new(10.0, 1.0, 1.0),
+    );
     close(t.duration(), 9.0, 1e-13);
     close(t.brake_duration(), 3.5, 1e-13);
 }

@@ -41,7 +41,11 @@ fn calculate_and_update_do_not_allocate() {
     let limits = Limits::new(10.0, 2.0, 4.0).with_min_acceleration(-5.0);
     let inputs = [
         Input::position(State::default(), State::new(100.0, 0.0, 0.0), limits),
-        Input::position(State::new(0.0, 14.0, 3.0), State::new(-5.0, 1.0, 0.5), limits),
+        Input::position(
+            State::new(0.0, 14.0, 3.0),
+            State::new(-5.0, 1.0, 0.5),
+            limits,
+        ),
         Input::velocity(State::new(0.0, -3.0, 1.0), 7.0, 0.0, limits),
         Input::velocity(State::new(0.0, 12.0, -6.0), 0.0, 0.0, limits),
     ];

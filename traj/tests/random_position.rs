@@ -18,13 +18,15 @@ fn run(seed: u64, n: usize, mode: Mode, scale: f64, position_sd: f64) {
     let mut worst = 0.0f64;
     for case in 0..n {
         let input = gen.position_input(mode, scale, position_sd);
-        let result = calculate(&input).map_err(|e| e.to_string()).and_then(|traj| {
-            check_brake(&input, &traj)?;
-            check_structure(&traj, &input.limits, &mut gen, 4)?;
-            check_end(&traj, &input.target)?;
-            worst = worst.max(check_replan(&input, &traj, &mut gen)?);
-            Ok(())
-        });
+        let result = calculate(&input)
+            .map_err(|e| e.to_string())
+            .and_then(|traj| {
+                check_brake(&input, &traj)?;
+                check_structure(&traj, &input.limits, &mut gen, 4)?;
+                check_end(&traj, &input.target)?;
+                worst = worst.max(check_replan(&input, &traj, &mut gen)?);
+                Ok(())
+            });
         if let Err(e) = result {
             failures.push(format!("case {case}: {e}\n  input: {input:?}"));
         }
@@ -37,7 +39,12 @@ fn run(seed: u64, n: usize, mode: Mode, scale: f64, position_sd: f64) {
         failures.is_empty(),
         "{} of {n} failed, first ones:\n{}",
         failures.len(),
-        failures.iter().take(8).cloned().collect::<Vec<_>>().join("\n")
+        failures
+            .iter()
+            .take(8)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("\n")
     );
 }
 

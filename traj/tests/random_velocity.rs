@@ -20,19 +20,21 @@ fn run(seed: u64, n: usize, mode: Mode, no_reverse: bool) {
         } else {
             gen.velocity_input(mode, 1.0, 4.0)
         };
-        let result = calculate(&input).map_err(|e| e.to_string()).and_then(|traj| {
-            if traj.kind() != ProfileKind::VelocityChange {
-                return Err(format!("kind {:?}", traj.kind()));
-            }
-            if traj.phases().iter().filter(|p| !p.brake).count() > 3 {
-                return Err("more than three phases after the brake".into());
-            }
-            check_brake(&input, &traj)?;
-            check_structure(&traj, &input.limits, &mut gen, 4)?;
-            check_end(&traj, &input.target)?;
-            worst = worst.max(check_replan(&input, &traj, &mut gen)?);
-            Ok(())
-        });
+        let result = calculate(&input)
+            .map_err(|e| e.to_string())
+            .and_then(|traj| {
+                if traj.kind() != ProfileKind::VelocityChange {
+                    return Err(format!("kind {:?}", traj.kind()));
+                }
+                if traj.phases().iter().filter(|p| !p.brake).count() > 3 {
+                    return Err("more than three phases after the brake".into());
+                }
+                check_brake(&input, &traj)?;
+                check_structure(&traj, &input.limits, &mut gen, 4)?;
+                check_end(&traj, &input.target)?;
+                worst = worst.max(check_replan(&input, &traj, &mut gen)?);
+                Ok(())
+            });
         if let Err(e) = result {
             failures.push(format!("case {case}: {e}\n  input: {input:?}"));
         }
@@ -45,7 +47,12 @@ fn run(seed: u64, n: usize, mode: Mode, no_reverse: bool) {
         failures.is_empty(),
         "{} of {n} failed, first ones:\n{}",
         failures.len(),
-        failures.iter().take(8).cloned().collect::<Vec<_>>().join("\n")
+        failures
+            .iter()
+            .take(8)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("\n")
     );
 }
 

@@ -9,7 +9,13 @@ fn close(a: f64, b: f64, tol: f64) {
 #[test]
 fn before_start_returns_the_start_state() {
     let start = State::new(1.0, 2.0, 0.5);
-    let t = calculate(&Input::velocity(start, 0.0, 0.0, Limits::new(5.0, 2.0, 1.0))).unwrap();
+    let t = calculate(&Input::velocity(
+        start,
+        0.0,
+        0.0,
+        Limits::new(5.0, 2.0, 1.0),
+    ))
+    .unwrap();
     assert_eq!(t.at_time(-1.0), (1.0, 2.0, 0.5, 0.0));
     assert_eq!(t.start(), start);
 }
@@ -17,8 +23,13 @@ fn before_start_returns_the_start_state() {
 #[test]
 fn after_the_end_the_target_is_extrapolated_at_constant_acceleration() {
     // Target (v, a) = (1, 1): after the end, v grows by 1 m/s per second with zero jerk.
-    let t = calculate(&Input::velocity(State::default(), 1.0, 1.0, Limits::new(10.0, 10.0, 1.0)))
-        .unwrap();
+    let t = calculate(&Input::velocity(
+        State::default(),
+        1.0,
+        1.0,
+        Limits::new(10.0, 10.0, 1.0),
+    ))
+    .unwrap();
     let end = t.end();
     let (p, v, a, j) = t.at_time(t.duration() + 2.0);
     close(v, 1.0 + 2.0, 1e-12);
@@ -68,7 +79,15 @@ fn position_extrema_match_dense_sampling() {
         hi = hi.max(p);
     }
     assert!(ext.max > 1.5, "overshoot expected, max {}", ext.max);
-    assert!(ext.max >= hi - 1e-12 && ext.max - hi < 1e-6, "{} vs {hi}", ext.max);
-    assert!(ext.min <= lo + 1e-12 && lo - ext.min < 1e-6, "{} vs {lo}", ext.min);
+    assert!(
+        ext.max >= hi - 1e-12 && ext.max - hi < 1e-6,
+        "{} vs {hi}",
+        ext.max
+    );
+    assert!(
+        ext.min <= lo + 1e-12 && lo - ext.min < 1e-6,
+        "{} vs {lo}",
+        ext.min
+    );
     close(t.state_at(ext.time_of_max).velocity, 0.0, 1e-9);
 }

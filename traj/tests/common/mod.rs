@@ -240,7 +240,10 @@ pub fn check_brake(input: &Input, traj: &Trajectory) -> Result<(), String> {
     if (braked && inside(&input.current, &input.limits))
         || (!braked && !inside_tolerant(&input.current, &input.limits))
     {
-        return Err(format!("brake {braked} for current state {:?}", input.current));
+        return Err(format!(
+            "brake {braked} for current state {:?}",
+            input.current
+        ));
     }
     if braked {
         let s = traj.state_at(traj.brake_duration());
@@ -303,10 +306,12 @@ fn check_state_limits(s: &State, lim: &Limits, what: &str) -> Result<(), String>
     if exceeds(s.velocity, lim.max_velocity) || under(s.velocity, lim.min_velocity) {
         return Err(format!("{what}: velocity {} outside limits", s.velocity));
     }
-    if exceeds(s.acceleration, lim.max_acceleration)
-        || under(s.acceleration, lim.min_acceleration)
+    if exceeds(s.acceleration, lim.max_acceleration) || under(s.acceleration, lim.min_acceleration)
     {
-        return Err(format!("{what}: acceleration {} outside limits", s.acceleration));
+        return Err(format!(
+            "{what}: acceleration {} outside limits",
+            s.acceleration
+        ));
     }
     Ok(())
 }
@@ -328,9 +333,15 @@ pub fn check_structure(
     let mut time = 0.0;
     for (k, ph) in traj.phases().iter().enumerate() {
         let st = ph.start;
-        if ![st.position, st.velocity, st.acceleration, ph.jerk, ph.duration]
-            .iter()
-            .all(|x| x.is_finite())
+        if ![
+            st.position,
+            st.velocity,
+            st.acceleration,
+            ph.jerk,
+            ph.duration,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
         {
             return Err(format!("phase {k} not finite: {ph:?}"));
         }
@@ -341,7 +352,9 @@ pub fn check_structure(
             && (st.velocity - s.velocity).abs() <= 1e-9 * (1.0 + s.velocity.abs())
             && (st.acceleration - s.acceleration).abs() <= 1e-9 * (1.0 + s.acceleration.abs());
         if !cont || (ph.start_time - time).abs() > 1e-9 * (1.0 + time) {
-            return Err(format!("phase {k} discontinuous: {ph:?} vs {s:?} at {time}"));
+            return Err(format!(
+                "phase {k} discontinuous: {ph:?} vs {s:?} at {time}"
+            ));
         }
         let end = step(st, ph.jerk, ph.duration);
         if !ph.brake {
@@ -378,7 +391,9 @@ pub fn check_end(traj: &Trajectory, target: &Target) -> Result<(), String> {
         Target::Position(s) => (e.position - s.position).abs() <= POSITION_TOL,
         Target::Velocity { .. } => true,
     };
-    if !ok_p || (e.velocity - vf).abs() > VELOCITY_TOL || (e.acceleration - af).abs() > ACCELERATION_TOL
+    if !ok_p
+        || (e.velocity - vf).abs() > VELOCITY_TOL
+        || (e.acceleration - af).abs() > ACCELERATION_TOL
     {
         return Err(format!("end state {e:?} misses target {target:?}"));
     }
