@@ -24,6 +24,7 @@
 
 use crate::limits::Limits;
 use crate::profile::{above, below, integrate, Segment};
+use crate::tolerance;
 
 /// The brake phases (at most two).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,9 +81,21 @@ impl Brake {
 /// Plans the brake pre-trajectory for the current `(v, a)`; empty if none is needed.
 pub(crate) fn plan(v: f64, a: f64, limits: &Limits) -> Brake {
     let j = limits.max_jerk;
-    let stop = v + a * a.abs() / (2.0 * j);
+    let swing = a * a.abs() / (2.0 * j);
+    let stop = v + swing;
+    // The stop velocity of a state sampled on a trajectory carries the rounding of the
+    // velocities integrated to get there; an excess of that size must not start a brake (its
+    // ramp would last sqrt(excess / j), far more than rounding). Hence the tolerance is relative
+    // to the terms of the stop velocity as well as to the limits.
+    let (vmax, vmin) = (limits.max_velocity, limits.min_velocity);
+    let tol = tolerance::LIMIT
+        * v.abs()
+            .max(swing.abs())
+            .max(vmax.abs())
+            .max(vmin.abs())
+            .max(1.0);
     let mut brake = Brake::default();
-    if above(stop, limits.max_velocity) {
+    if stop > vmax + tol {
         release_curve(
             v,
             a,
@@ -92,7 +105,7 @@ pub(crate) fn plan(v: f64, a: f64, limits: &Limits) -> Brake {
             1.0,
             &mut brake,
         );
-    } else if below(stop, limits.min_velocity) {
+    } else if stop < vmin - tol {
         // Mirror image: negate the state, swap and negate the limits, negate the jerks.
         let (vmax, amin) = (-limits.min_velocity, -limits.max_acceleration);
         release_curve(-v, -a, vmax, amin, j, -1.0, &mut brake);

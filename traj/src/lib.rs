@@ -40,15 +40,28 @@
 //! the equations). All real roots are found by derivative isolation with safeguarded Newton
 //! iterations ([`roots`]); every root gives a candidate that is checked against the limits
 //! and the end state; the shortest valid candidate is the answer. A cruise at the velocity
-//! limit is closed form (two velocity changes plus a cruise that absorbs the distance).
+//! limit is closed form (two velocity changes plus a cruise that absorbs the distance). Only
+//! the family that reaches the target first is solved: "up" if the target lies beyond where
+//! the velocity-optimal profile ends, "down" if before.
 //!
 //! # States outside the limits
 //!
-//! The current state may violate the limits: `|v|` beyond a velocity limit, an acceleration
-//! beyond its limit, or an acceleration that cannot be removed before the velocity crosses a
-//! limit (`a > 0` with `v + a²/(2 j_max) > v_max`, and the mirror). A brake pre-trajectory of at
-//! most two phases ([`brake`]) first brings it back into the safe set; the phases are flagged
-//! in [`Trajectory::phases`]. The target must satisfy the limits ([`Input::validate`]).
+//! The current state may violate the limits: a velocity beyond a limit, an acceleration beyond
+//! its limit, or an acceleration that cannot be removed before the velocity crosses a limit
+//! (`a > 0` with `v + a²/(2 j_max) > v_max`, and the mirror; ruckig's
+//! `|a| > sqrt(2 j_max (v_max - |v|))`). A brake pre-trajectory ([`brake`], at most two
+//! phases) jerks the acceleration towards the braking limit until the state can be released
+//! onto the velocity limit with zero acceleration; the profile then starts there (still
+//! beyond the limit) and either releases or keeps braking, whichever reaches the target first.
+//! Everything up to the moment the velocity is back within the limits is flagged as brake
+//! ([`Phase::brake`], [`Trajectory::brake_duration`]). The target must satisfy the limits
+//! ([`Input::validate`]).
+//!
+//! # Sampling
+//!
+//! [`Trajectory::at_time`] returns `(p, v, a, j)`: the start state before `t = 0`, and from
+//! `t = duration` on the exact target extrapolated with zero jerk (constant acceleration, as
+//! ruckig does; for the usual `a_f = 0` the target velocity is held).
 //!
 //! # Guarantees
 //!
@@ -57,7 +70,8 @@
 //!
 //! * the end state matches the target to 1e-8 in position and velocity and 1e-10 in
 //!   acceleration (absolute; [`tolerance`]), so use SI units of moderate magnitude;
-//! * outside the brake, the limits are exceeded by no more than 1e-12 (relative);
+//! * outside the brake, the limits are exceeded by no more than 1e-12 (relative to the limit,
+//!   or for the velocity to the start velocity if that is larger);
 //! * the duration is minimal: re-planning from any state sampled on the trajectory reproduces
 //!   the remaining duration and the rest of the trajectory;
 //! * no allocation in [`calculate`] and [`Otg::update`]; inputs are validated and every error
@@ -72,8 +86,14 @@
 //! let limits = Limits::new(10.0, 1.0, 2.0).with_min_acceleration(-2.0);
 //! let input = Input::position(State::default(), State::new(100.0, 0.0, 0.0), limits);
 //! let trajectory = calculate(&input).unwrap();
-//! let (p, v, a, _jerk) = trajectory.at_time(trajectory.duration());
-//! assert!((p - 100.0).abs() < 1e-8 && v.abs() < 1e-8 && a.abs() < 1e-10);
+//! // Rise to 10 m/s: 10/1 + 1/2 = 10.5 s, fall: 10/2 + 2/2 = 6 s, together 10 (10.5 + 6)/2 =
+//! // 82.5 m; the remaining 17.5 m are a 1.75 s cruise: T = 18.25 s.
+//! assert!((trajectory.duration() - 18.25).abs() < 1e-12);
+//! let (_p, v, a, jerk) = trajectory.at_time(11.0);
+//! assert!((v - 10.0).abs() < 1e-12 && a.abs() < 1e-12 && jerk == 0.0); // cruising
+//! let last = trajectory.phases().last().unwrap();
+//! let (p_end, v_end, _, _) = last.sample(last.duration);
+//! assert!((p_end - 100.0).abs() < 1e-8 && v_end.abs() < 1e-8);
 //!
 //! // The same in an online loop at 100 Hz.
 //! let mut otg = Otg::new(0.01).unwrap();

@@ -16,9 +16,12 @@
 //!
 //! or its mirror image ("DUUD", all signs swapped: solved as the UDDU of the mirrored
 //! problem). The UDDU profiles of duration `T` are the ones that reach the farthest at `T`
-//! (the DUUD ones the nearest), and both families start at the time-optimal velocity change
-//! (position free, [`crate::velocity`]) whose displacement is `d_v`: so a target with
-//! `Δp > d_v` is reached first by the UDDU family, one with `Δp < d_v` by the DUUD family.
+//! (the same principle applied to `max p(T)`), the DUUD ones the nearest, and both families
+//! start at the time-optimal velocity change (position free, [`crate::velocity`]) with
+//! displacement `d_v`. So a target with `Δp > d_v` is reached first by the UDDU family, one
+//! with `Δp < d_v` by the DUUD family, and only that family is solved (the other one is a
+//! fallback). A unit test checks this choice against solving both families on 200 000 random
+//! problems (3 million were run once).
 //!
 //! # Cases and their equations (UDDU orientation)
 //!
@@ -28,8 +31,9 @@
 //! equation in one unknown (derived symbolically and verified; each is `den · (p(T) - pf)`):
 //!
 //! * **cruise** (phase 4 > 0, at `v_max`): phases 1-3 are the velocity change to `(v_max, 0)`,
-//!   phases 5-7 the one from `(v_max, 0)` to the target, and `t4 = (Δp - d_13 - d_57)/v_max`.
-//!   Closed form; covers every combination of acceleration plateaus.
+//!   phases 5-7 the one from `(v_max, 0)` to the target, and `t4 = (Δp - d_13 - d_57)/v_3`
+//!   with `v_3 = v_max` up to rounding (dividing by the velocity actually reached keeps a long
+//!   cruise exact). Closed form; covers every combination of acceleration plateaus.
 //! * **both accelerations** (phases 2 and 6 > 0): `t1 = (a_max - a0)/j`,
 //!   `t3 = (a_max - a_min)/j`, `t7 = (af - a_min)/j`, `a_max t2 + a_min t6 = R` and a
 //!   quadratic in `t2`.
@@ -43,9 +47,16 @@
 //!   (`= j t3`) and `c = j Δv + (a0² - af²)/2 = x² - z²`:
 //!   `d⁴ + 2(w0 + wf) d² - 4 E d - c² = 0`, `x = (c/d + d)/2`, `z = (c/d - d)/2`.
 //!
-//! Every real root in the admissible interval becomes a candidate, is validated
-//! (`Problem::check`: non-negative durations, limits including velocity extrema inside
-//! phases, end state within the guaranteed tolerances) and the shortest valid one wins.
+//! The unknowns are searched only where the phase durations can be non-negative and the
+//! accelerations within the limits (`t2 >= 0` is `z² >= (2a_max² - a0² + af² - 2jΔv)/2`,
+//! `x <= a_max` is `d² - 2 a_max d + c <= 0`, ...), widened by [`tolerance::ROOT_INTERVAL`].
+//! Every real root there becomes a candidate, is validated (`Problem::check`: durations,
+//! limits including velocity extrema inside phases, end state within the guaranteed
+//! tolerances) and the shortest valid one wins.
+//!
+//! The start may lie above `v_max` (or below `v_min`) after a brake ([`crate::brake`]): the
+//! velocity check then lets the first phases bring it back, as long as it never moves away
+//! from the limit before reaching it.
 
 use crate::profile::{Problem, Segment};
 use crate::roots;

@@ -97,10 +97,15 @@ pub fn below(value: f64, limit: f64) -> bool {
 /// not move away from it (never beyond the value at the start of each phase); from then on it
 /// must stay within `[v_min, v_max]`. The start value itself is never checked: it is the given
 /// state, or the end of the previous phase, already checked.
+///
+/// The tolerance is [`tolerance::LIMIT`] relative to the largest velocity magnitude of the
+/// problem (limits and start): rounding scales with the velocities integrated, and after a
+/// long brake the start may lie far beyond the limits.
 #[derive(Debug, Clone, Copy)]
 pub struct Recovery {
     vmax: f64,
     vmin: f64,
+    slack: f64,
     /// `+1` while above `v_max`, `-1` while below `v_min`, `0` once within the limits.
     outside: f64,
 }
@@ -108,9 +113,10 @@ pub struct Recovery {
 impl Recovery {
     /// The check for a profile starting at velocity `v0`.
     pub fn new(v0: f64, vmax: f64, vmin: f64) -> Self {
-        let outside = if above(v0, vmax) {
+        let slack = tolerance::LIMIT * v0.abs().max(vmax.abs()).max(vmin.abs()).max(1.0);
+        let outside = if v0 > vmax + slack {
             1.0
-        } else if below(v0, vmin) {
+        } else if v0 < vmin - slack {
             -1.0
         } else {
             0.0
@@ -118,6 +124,7 @@ impl Recovery {
         Self {
             vmax,
             vmin,
+            slack,
             outside,
         }
     }
@@ -126,7 +133,7 @@ impl Recovery {
     pub fn phase_ok(&mut self, v: f64, a: f64, j: f64, t: f64) -> bool {
         if self.outside == 0.0 {
             let (lo, hi) = velocity_range_after_start(v, a, j, t);
-            return !(above(hi, self.vmax) || below(lo, self.vmin));
+            return hi <= self.vmax + self.slack && lo >= self.vmin - self.slack;
         }
         // Work in the orientation where the violated limit is an upper one.
         let s = self.outside;
@@ -139,7 +146,7 @@ impl Recovery {
             .find(|&tau| tau > 0.0 && tau <= t);
         let approach = entry.unwrap_or(t);
         let (_, hi) = velocity_range_after_start(vs, as_, js, approach);
-        if above(hi, vs) {
+        if hi > vs + self.slack {
             return false; // moving away from the limit before coming back
         }
         let Some(tau) = entry else {

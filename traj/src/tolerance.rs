@@ -2,8 +2,10 @@
 //!
 //! The public guarantees (checked by the random test suites) are: the end state matches the
 //! target to [`POSITION`] and [`VELOCITY`] in position and velocity and to [`ACCELERATION`] in
-//! acceleration; limits are exceeded by at most [`LIMIT`] (relative, plus the same absolute
-//! amount near zero) outside the brake pre-trajectory.
+//! acceleration; outside the brake pre-trajectory, limits are exceeded by at most [`LIMIT`]
+//! relative to the limit (with an absolute floor of the same size near zero), and for the
+//! velocity relative to the larger of the limit and the start velocity (after a brake from far
+//! outside the limits the rounding scales with the velocities integrated).
 
 /// Guaranteed end-position accuracy (m) (ruckig's figure). A candidate profile whose integrated
 /// end position misses the target by more is rejected.

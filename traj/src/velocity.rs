@@ -64,8 +64,14 @@ pub(crate) fn up(v0: f64, a0: f64, vf: f64, af: f64, amax: f64, j: f64) -> Optio
     let k = j * dv + 0.5 * (a0 * a0 + af * af);
     // A slightly negative k is a start or target state on the boundary of the limits, off by
     // the tolerated rounding (`tolerance::LIMIT` in velocity); treat it as zero.
-    let v_scale = v0.abs().max(vf.abs()).max(1.0);
-    let k_noise = j * tolerance::LIMIT * v_scale + 8.0 * f64::EPSILON * (a0 * a0 + af * af);
+    // The scale matches the tolerance with which a state counts as within the limits (see
+    // `brake::plan`): the velocity terms and the stop-velocity terms a²/(2j).
+    let v_scale = v0
+        .abs()
+        .max(vf.abs())
+        .max((a0 * a0).max(af * af) / (2.0 * j))
+        .max(1.0);
+    let k_noise = 2.0 * j * tolerance::LIMIT * v_scale + 8.0 * f64::EPSILON * (a0 * a0 + af * af);
     if k < -k_noise {
         return None;
     }

@@ -6,13 +6,15 @@
 //! (outside the brake), the end state (1e-8 in p and v, 1e-10 in a), the brake (present exactly
 //! for states outside the limits, ending inside), and that re-planning from the state at a
 //! random time reproduces the remaining duration and the rest of the trajectory (optimality).
-//! `TRAJ_RANDOM_CASES=5000000 cargo test -p traj --release --test random_position` runs more.
+//! `TRAJ_RANDOM_CASES=5000000 cargo test -p traj --release --test random_position` runs more,
+//! `TRAJ_RANDOM_SEED=1` (2, ...) other case sets.
 
 mod common;
 use common::*;
 use traj::calculate;
 
 fn run(seed: u64, n: usize, mode: Mode, scale: f64, position_sd: f64) {
+    let seed = common::seed(seed);
     let mut gen = Gen::new(seed);
     let mut failures = Vec::new();
     let mut worst = 0.0f64;

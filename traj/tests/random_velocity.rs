@@ -1,11 +1,13 @@
 //! Seeded random suites of the velocity interface (ruckig's `velocity-random-3` for one DoF):
-//! the same checks as the position suites, with the position free.
+//! the same checks as the position suites, with the position free. `TRAJ_RANDOM_CASES` and
+//! `TRAJ_RANDOM_SEED` run more or other cases.
 
 mod common;
 use common::*;
 use traj::{calculate, Input, ProfileKind};
 
 fn run(seed: u64, n: usize, mode: Mode, no_reverse: bool) {
+    let seed = common::seed(seed);
     let mut gen = Gen::new(seed);
     let mut failures = Vec::new();
     let mut worst = 0.0f64;

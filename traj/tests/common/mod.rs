@@ -32,6 +32,15 @@ pub fn cases(default: usize) -> usize {
         .unwrap_or(default)
 }
 
+/// `seed` shifted by `TRAJ_RANDOM_SEED` (default 0), to run other case sets on demand.
+pub fn seed(seed: u64) -> u64 {
+    let shift: u64 = std::env::var("TRAJ_RANDOM_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0);
+    seed.wrapping_add(shift.wrapping_mul(1000))
+}
+
 /// Seeded random generator of inputs.
 pub struct Gen {
     rng: ChaCha8Rng,
@@ -284,6 +293,12 @@ fn under(value: f64, limit: f64) -> bool {
     value < limit - LIMIT_TOL * limit.abs().max(1.0)
 }
 
+/// [`exceeds`] with the tolerance relative to `scale` as well: after a brake from far outside
+/// the limits, rounding scales with the start velocity (the crate documents this).
+fn exceeds_scaled(value: f64, limit: f64, scale: f64) -> bool {
+    value > limit + LIMIT_TOL * limit.abs().max(scale).max(1.0)
+}
+
 /// `(p, v, a)` after `t` with constant jerk `j` (independent of the crate's integrator).
 pub fn step(s: State, j: f64, t: f64) -> State {
     State::new(
@@ -302,8 +317,10 @@ pub fn integrated_end(traj: &Trajectory) -> State {
     }
 }
 
-fn check_state_limits(s: &State, lim: &Limits, what: &str) -> Result<(), String> {
-    if exceeds(s.velocity, lim.max_velocity) || under(s.velocity, lim.min_velocity) {
+fn check_state_limits(s: &State, lim: &Limits, v_scale: f64, what: &str) -> Result<(), String> {
+    if exceeds_scaled(s.velocity, lim.max_velocity, v_scale)
+        || exceeds_scaled(-s.velocity, -lim.min_velocity, v_scale)
+    {
         return Err(format!("{what}: velocity {} outside limits", s.velocity));
     }
     if exceeds(s.acceleration, lim.max_acceleration) || under(s.acceleration, lim.min_acceleration)
@@ -318,7 +335,9 @@ fn check_state_limits(s: &State, lim: &Limits, what: &str) -> Result<(), String>
 
 /// Structural and limit checks of a trajectory: finite, durations > 0, |jerk| <= j_max, phase
 /// states continuous, and (after the brake) velocity and acceleration within limits at every
-/// phase boundary, at velocity extrema inside phases and at `samples` random times.
+/// phase boundary, at velocity extrema inside phases and at `samples` random times. The
+/// velocity tolerance is [`LIMIT_TOL`] relative to the larger of the limit and the start
+/// velocity (the same as the limit for starts within the limits).
 pub fn check_structure(
     traj: &Trajectory,
     lim: &Limits,
@@ -330,6 +349,7 @@ pub fn check_structure(
         return Err(format!("bad duration {d}"));
     }
     let mut s = traj.start();
+    let v_scale = s.velocity.abs();
     let mut time = 0.0;
     for (k, ph) in traj.phases().iter().enumerate() {
         let st = ph.start;
@@ -358,13 +378,13 @@ pub fn check_structure(
         }
         let end = step(st, ph.jerk, ph.duration);
         if !ph.brake {
-            check_state_limits(&st, lim, &format!("phase {k} start"))?;
-            check_state_limits(&end, lim, &format!("phase {k} end"))?;
+            check_state_limits(&st, lim, v_scale, &format!("phase {k} start"))?;
+            check_state_limits(&end, lim, v_scale, &format!("phase {k} end"))?;
             if ph.jerk != 0.0 {
                 let tz = -st.acceleration / ph.jerk;
                 if tz > 0.0 && tz < ph.duration {
                     let ext = step(st, ph.jerk, tz);
-                    check_state_limits(&ext, lim, &format!("phase {k} extremum"))?;
+                    check_state_limits(&ext, lim, v_scale, &format!("phase {k} extremum"))?;
                 }
             }
         }
@@ -378,7 +398,12 @@ pub fn check_structure(
         if ![p, v, a, j].iter().all(|x| x.is_finite()) {
             return Err(format!("non-finite sample at {t}"));
         }
-        check_state_limits(&State::new(p, v, a), lim, &format!("sample at {t}"))?;
+        check_state_limits(
+            &State::new(p, v, a),
+            lim,
+            v_scale,
+            &format!("sample at {t}"),
+        )?;
     }
     Ok(())
 }
