@@ -1,5 +1,6 @@
-//! Mean time per calculation over a fixed seeded set of random inputs (limits uniform in
-//! [0.1, 10), states and targets uniform within the limits, positions normal with sd 4 m).
+//! Mean time per calculation over a fixed seeded set of random inputs: limits uniform in
+//! [0.1, 10) (directional braking limit half of the time), states and targets uniform within
+//! the limits, positions uniform in [-10, 10) m.
 //!
 //! `cargo bench -p traj` (short measurement times, see `config`).
 
@@ -32,8 +33,7 @@ fn state(rng: &mut ChaCha8Rng, lim: &Limits) -> State {
         let (lo, hi) = (lim.min_velocity + swing, lim.max_velocity - swing);
         if lo < hi {
             let v = rng.random_range(lo..hi);
-            let p = 4.0 * (rng.random::<f64>() - 0.5) * 3.4; // spread like sd 4
-            return State::new(p, v, a);
+            return State::new(rng.random_range(-10.0..10.0), v, a);
         }
     }
 }

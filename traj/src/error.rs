@@ -152,7 +152,7 @@ pub enum TrajError {
         velocity: f64,
         /// Current acceleration (after the brake pre-trajectory).
         acceleration: f64,
-        /// Target position.
+        /// Target position (NaN for the velocity interface, where it is free).
         target_position: f64,
         /// Target velocity.
         target_velocity: f64,

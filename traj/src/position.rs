@@ -228,7 +228,8 @@ fn both_accelerations(pb: &Problem, consider: &mut impl FnMut([f64; 7], ProfileK
     let t1 = (amax - a0) / j;
     let t3 = (amax - amin) / j;
     let t7 = (af - amin) / j;
-    if t1 < -tolerance::DURATION || t7 < -tolerance::DURATION {
+    let slack = tolerance::duration_slack(0.0);
+    if t1 < -slack || t7 < -slack {
         return;
     }
     let terms = Terms::new(pb);
@@ -249,7 +250,7 @@ fn both_accelerations(pb: &Problem, consider: &mut impl FnMut([f64; 7], ProfileK
 fn first_acceleration(pb: &Problem, consider: &mut impl FnMut([f64; 7], ProfileKind)) {
     let (j, amax, amin, a0, af) = (pb.j, pb.amax, pb.amin, pb.a0, pb.af);
     let t1 = (amax - a0) / j;
-    if t1 < -tolerance::DURATION {
+    if t1 < -tolerance::duration_slack(0.0) {
         return;
     }
     let Terms { dv, w0, wf, e } = Terms::new(pb);
@@ -272,7 +273,7 @@ fn first_acceleration(pb: &Problem, consider: &mut impl FnMut([f64; 7], ProfileK
 fn second_acceleration(pb: &Problem, consider: &mut impl FnMut([f64; 7], ProfileKind)) {
     let (j, amax, amin, a0, af) = (pb.j, pb.amax, pb.amin, pb.a0, pb.af);
     let t7 = (af - amin) / j;
-    if t7 < -tolerance::DURATION {
+    if t7 < -tolerance::duration_slack(0.0) {
         return;
     }
     let Terms { dv, w0, wf, e } = Terms::new(pb);

@@ -242,13 +242,14 @@ impl Problem {
 
     /// Validates a candidate seven-phase UDDU profile with durations `t`.
     ///
-    /// Durations down to `-tolerance::DURATION` are clamped to zero. The profile must keep the
+    /// Durations down to `-tolerance::duration_slack(..)` are clamped to zero. The profile must keep the
     /// acceleration and the velocity within the limits (velocity extrema inside phases
     /// included) and end at the target within the guaranteed tolerances. Returns the clamped
     /// durations and the total duration.
     pub fn check(&self, mut t: [f64; 7]) -> Option<([f64; 7], f64)> {
+        let slack = tolerance::duration_slack(t.iter().map(|x| x.abs()).sum());
         for ti in t.iter_mut() {
-            if ti.is_nan() || *ti < -tolerance::DURATION {
+            if ti.is_nan() || *ti < -slack {
                 return None;
             }
             *ti = ti.max(0.0);

@@ -15,19 +15,27 @@ pub const POSITION: f64 = 1e-8;
 pub const VELOCITY: f64 = 1e-8;
 
 /// Guaranteed end-acceleration accuracy (m/s²) (ruckig's figure). The acceleration is
-/// piecewise linear with slopes ±j, so its end error is j times the clamping error of the phase
-/// durations, which [`DURATION`] keeps far below this.
+/// piecewise linear with slopes ±j, so its end error is j times the error of the phase
+/// durations.
 pub const ACCELERATION: f64 = 1e-10;
 
 /// Relative amount by which the kinematic limits may be exceeded: a few hundred ulps, the
 /// rounding of the closed-form phase durations. The random suites check 1e-12.
 pub const LIMIT: f64 = 1e-13;
 
-/// Phase durations computed as slightly negative (down to `-DURATION` (s)) are rounding noise of
-/// a phase that vanishes at a case boundary and are clamped to zero. Clamping moves the end
-/// state by at most `j * DURATION` in acceleration, well inside [`ACCELERATION`] for
-/// jerk limits below 1e3.
-pub const DURATION: f64 = 1e-13;
+/// Phase durations computed as slightly negative, down to `-DURATION * max(1 s, T)` with `T`
+/// the summed phase durations of the candidate, are rounding noise of a phase that vanishes at
+/// a case boundary and are clamped to zero. The rounding of a duration computed from
+/// accelerations and velocities grows with `|v|/|a|` and with `T`; 1e-11 s per second covers
+/// it with margin. Clamping moves the end state a little, and every clamped candidate is
+/// checked against the end-state tolerances afterwards, so this value only decides which
+/// candidates are considered, never whether a result meets the guarantees.
+pub const DURATION: f64 = 1e-11;
+
+/// The clamping allowance of [`DURATION`] for phases summing to `total` seconds.
+pub fn duration_slack(total: f64) -> f64 {
+    DURATION * total.max(1.0)
+}
 
 /// Position mismatch (m) below which the velocity-optimal profile is accepted as the answer of
 /// the position interface (the target lies on it): a tenth of [`POSITION`].

@@ -95,7 +95,7 @@ pub(crate) fn up(v0: f64, a0: f64, vf: f64, af: f64, amax: f64, j: f64) -> Optio
     }
     let t1 = (x - a0) / j;
     let t3 = (x - af) / j;
-    let min = -tolerance::DURATION;
+    let min = -tolerance::duration_slack(t1.abs() + t2.abs() + t3.abs());
     if !(t1 >= min && t2 >= min && t3 >= min) {
         return None;
     }
