@@ -63,9 +63,9 @@ pub(crate) fn up(v0: f64, a0: f64, vf: f64, af: f64, amax: f64, j: f64) -> Optio
     let dv = vf - v0;
     let k = j * dv + 0.5 * (a0 * a0 + af * af);
     // A slightly negative k is a start or target state on the boundary of the limits, off by
-    // the tolerated rounding (`tolerance::LIMIT` in velocity); treat it as zero.
-    // The scale matches the tolerance with which a state counts as within the limits (see
-    // `brake::plan`): the velocity terms and the stop-velocity terms a²/(2j).
+    // the tolerated rounding; it is treated as zero. The velocity scale of that rounding is the
+    // one with which `brake::plan` counts a state as within the limits: the velocities and the
+    // stop-velocity terms a²/(2j).
     let v_scale = v0
         .abs()
         .max(vf.abs())
@@ -107,7 +107,22 @@ pub(crate) fn down(v0: f64, a0: f64, vf: f64, af: f64, amin: f64, j: f64) -> Opt
     up(-v0, -a0, -vf, -af, -amin, j)
 }
 
-/// The time-optimal velocity change: the shorter of [`up`] and [`down`].
+/// `true` if the profile `t` with first jerk `jerk` and plateau `hold` ends at `(vf, af)`
+/// within the guaranteed tolerances (clamped rounding may not move it further).
+fn reaches(t: [f64; 3], jerk: f64, hold: f64, (v0, a0): (f64, f64), (vf, af): (f64, f64)) -> bool {
+    let p = VelocityProfile { t, jerk, hold };
+    let (mut v, mut a) = (v0, a0);
+    for seg in p.segments() {
+        if seg.t > 0.0 {
+            a = seg.hold.unwrap_or(a);
+            (_, v, a) = crate::profile::integrate(0.0, v, a, seg.j, seg.t);
+        }
+    }
+    (v - vf).abs() <= tolerance::VELOCITY && (a - af).abs() <= tolerance::ACCELERATION
+}
+
+/// The time-optimal velocity change: the shorter of [`up`] and [`down`] among those that
+/// reach the target within the guaranteed tolerances.
 pub(crate) fn optimal(
     v0: f64,
     a0: f64,
@@ -117,16 +132,21 @@ pub(crate) fn optimal(
     amin: f64,
     j: f64,
 ) -> Option<VelocityProfile> {
-    let u = up(v0, a0, vf, af, amax, j).map(|t| VelocityProfile {
-        t,
-        jerk: j,
-        hold: amax,
-    });
-    let d = down(v0, a0, vf, af, amin, j).map(|t| VelocityProfile {
-        t,
-        jerk: -j,
-        hold: amin,
-    });
+    let (start, end) = ((v0, a0), (vf, af));
+    let u = up(v0, a0, vf, af, amax, j)
+        .filter(|&t| reaches(t, j, amax, start, end))
+        .map(|t| VelocityProfile {
+            t,
+            jerk: j,
+            hold: amax,
+        });
+    let d = down(v0, a0, vf, af, amin, j)
+        .filter(|&t| reaches(t, -j, amin, start, end))
+        .map(|t| VelocityProfile {
+            t,
+            jerk: -j,
+            hold: amin,
+        });
     match (u, d) {
         (Some(u), Some(d)) => Some(if d.duration() < u.duration() { d } else { u }),
         (u, d) => u.or(d),
