@@ -17,7 +17,11 @@ fn bench(c: &mut Criterion) {
     };
     let mut sim = Simulation::new(&v, 1e-3);
     // Bring it to a steady turning state: 25 s at part throttle, a little yoke.
-    let drive = Controls { throttle: 0.12, brake: 0.0, steer: 0.15 };
+    let drive = Controls {
+        throttle: 0.12,
+        brake: 0.0,
+        steer: 0.15,
+    };
     for _ in 0..25_000 {
         sim.step(drive, ground).unwrap();
     }

@@ -7,4 +7,5 @@ pub mod maneuver;
 pub mod plant;
 pub mod run;
 pub mod state;
+pub mod steady;
 pub mod tune;

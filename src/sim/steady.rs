@@ -1,0 +1,287 @@
+//! Steady operating points: the dynamic model with every acceleration zero.
+//!
+//! At speed `V` on grade `theta` in a turn of radius `R` (infinite when straight), the belt speeds
+//! are fixed by the Merritt kinematics, `r S_{L,R} = V -+ Omega B_eff / 2` with `Omega = V / R`.
+//! For a throttle `th` the controller holds the engine at its scheduled speed `w_cmd(th)`, so the
+//! sprocket ratios `G_i = S_i / w_cmd` fix the range and both strokes. With zero accelerations
+//! the track forces balance the resistances, `F_L + F_R = R_x` and `(F_R - F_L) W/2 = -M_z`, the
+//! sprocket torques are `r F_i`, and the transmission returns the input torque it needs
+//! (losses included). The operating point is the lowest throttle at which the engine's net torque
+//! on its schedule equals that input torque (found by a scan and bisection). It is infeasible when
+//! no throttle delivers enough torque, when the strokes would exceed the HSU limits, when a track
+//! force exceeds adhesion, or when the turn makes the footprint slide (`a_y >= mu g`).
+
+use serde::Serialize;
+
+use crate::units::{mps_to_kph, radps_to_rpm};
+use crate::vehicle::model::Vehicle;
+use crate::vehicle::resistance::{Grade, Resistance};
+use crate::vehicle::steering::{SprocketForces, Steering, TurnInput};
+use crate::vehicle::surface::Surface;
+use crate::vehicle::transmission::controller::RangeSlot;
+
+/// Throttle scan resolution before bisection.
+const THROTTLE_SCAN: usize = 200;
+/// Relative margin that keeps a ratio-limited point just inside the top range's span.
+const RATIO_EDGE: f64 = 1e-9;
+/// Bisection iterations on the throttle (2^-40 of the bracket).
+const BISECTION_STEPS: usize = 40;
+
+/// A steady operating point, or why there is none.
+#[derive(Debug, Clone, Serialize)]
+pub struct SteadyPoint {
+    /// Whether the vehicle can hold this speed, grade and radius.
+    pub feasible: bool,
+    /// Why not, when infeasible.
+    pub reason: Option<String>,
+    /// Speed, km/h.
+    pub speed_kph: f64,
+    /// Grade, percent.
+    pub grade_pct: f64,
+    /// Turn radius, m (infinite when straight).
+    pub radius_m: f64,
+    /// Throttle.
+    pub throttle: f64,
+    /// Engine speed, rpm.
+    pub engine_rpm: f64,
+    /// Transmission range name.
+    pub range: String,
+    /// HSU strokes, left and right.
+    pub stroke: [f64; 2],
+    /// HSU pressures, bar.
+    pub pressure_bar: [f64; 2],
+    /// Fuel rate, L/h.
+    pub fuel_rate_lph: f64,
+    /// Sprocket (track) forces, kN, left and right.
+    pub track_force_kn: [f64; 2],
+    /// Turning-resistance moment, kN·m.
+    pub turn_moment_knm: f64,
+    /// Transmission loss, kW.
+    pub transmission_loss_kw: f64,
+}
+
+impl SteadyPoint {
+    fn infeasible(speed_kph: f64, grade_pct: f64, radius_m: f64, reason: String) -> Self {
+        Self {
+            feasible: false,
+            reason: Some(reason),
+            speed_kph,
+            grade_pct,
+            radius_m,
+            throttle: f64::NAN,
+            engine_rpm: f64::NAN,
+            range: String::new(),
+            stroke: [f64::NAN; 2],
+            pressure_bar: [f64::NAN; 2],
+            fuel_rate_lph: f64::NAN,
+            track_force_kn: [f64::NAN; 2],
+            turn_moment_knm: f64::NAN,
+            transmission_loss_kw: f64::NAN,
+        }
+    }
+}
+
+/// Everything a throttle gives at a fixed (V, grade, R): the torque residual and the point.
+struct Candidate {
+    residual_nm: f64,
+    point: SteadyPoint,
+}
+
+/// The steady operating point at `speed_mps` (> 0), `grade` (rise/run) and `radius_m` (> 0;
+/// `f64::INFINITY` for straight running; a left turn) on `surface`.
+pub fn steady_point(
+    v: &Vehicle,
+    speed_mps: f64,
+    grade: f64,
+    radius_m: f64,
+    surface: &Surface,
+) -> SteadyPoint {
+    let (kph, gpct) = (mps_to_kph(speed_mps), grade * 100.0);
+    if !(speed_mps.is_finite() && speed_mps > 0.0)
+        || !grade.is_finite()
+        || radius_m.is_nan()
+        || radius_m <= 0.0
+    {
+        return SteadyPoint::infeasible(
+            kph,
+            gpct,
+            radius_m,
+            "speed must be positive and finite, grade finite, radius positive".into(),
+        );
+    }
+    let eval = |th: f64| candidate(v, speed_mps, grade, radius_m, surface, th);
+    // Scan for the first sign change of the residual (lowest throttle that holds the point).
+    let mut prev: Option<(f64, Candidate)> = None;
+    let mut last_reason = String::from("no throttle holds this point");
+    for i in 0..=THROTTLE_SCAN {
+        let th = i as f64 / THROTTLE_SCAN as f64;
+        match eval(th) {
+            Err(reason) => {
+                last_reason = reason;
+                prev = None;
+            }
+            Ok(c) => {
+                if let Some((th0, c0)) = &prev {
+                    if c0.residual_nm < 0.0 && c.residual_nm >= 0.0 {
+                        let (mut lo, mut hi) = (*th0, th);
+                        let mut best = c;
+                        for _ in 0..BISECTION_STEPS {
+                            let mid = 0.5 * (lo + hi);
+                            match eval(mid) {
+                                Ok(m) if m.residual_nm >= 0.0 => {
+                                    hi = mid;
+                                    best = m;
+                                }
+                                Ok(_) => lo = mid,
+                                Err(_) => lo = mid,
+                            }
+                        }
+                        return best.point;
+                    }
+                }
+                if c.residual_nm >= 0.0 && prev.is_none() && i == 0 {
+                    return c.point; // even idle fuelling holds it (downhill)
+                }
+                last_reason = if c.residual_nm < 0.0 {
+                    format!(
+                        "not enough power: at full throttle the engine delivers {:.0} N·m less than the transmission needs",
+                        -c.residual_nm
+                    )
+                } else {
+                    last_reason
+                };
+                prev = Some((th, c));
+            }
+        }
+    }
+    SteadyPoint::infeasible(kph, gpct, radius_m, last_reason)
+}
+
+fn candidate(
+    v: &Vehicle,
+    speed: f64,
+    grade: f64,
+    radius: f64,
+    surface: &Surface,
+    th: f64,
+) -> Result<Candidate, String> {
+    let dp = &v.drivetrain;
+    let r = dp.sprocket_radius_m;
+    let omega = if radius.is_finite() {
+        speed / radius
+    } else {
+        0.0
+    };
+    let s = [
+        (speed - 0.5 * omega * dp.effective_tread_m) / r,
+        (speed + 0.5 * omega * dp.effective_tread_m) / r,
+    ];
+    // With the ratio at its top the controller cannot hold the schedule: the engine runs at the
+    // speed the vehicle imposes (on the governor droop at full throttle, as at top speed).
+    let g_top = v
+        .schedule
+        .forward
+        .last()
+        .map(|rr| rr.g_end())
+        .unwrap_or(f64::INFINITY);
+    let w = v
+        .engine
+        .scheduled_speed_radps(th)
+        .max(0.5 * (s[0] + s[1]) / g_top * (1.0 + RATIO_EDGE));
+    let g = [s[0] / w, s[1] / w];
+    let g_mean = 0.5 * (g[0] + g[1]);
+    let sched = &v.schedule;
+    let slot = (0..sched.forward.len())
+        .map(RangeSlot::Forward)
+        .find(|&sl| {
+            let rr = sched.ratio(sl);
+            let (lo, hi) = (rr.g_start().min(rr.g_end()), rr.g_start().max(rr.g_end()));
+            (lo..=hi).contains(&g_mean)
+        })
+        .ok_or_else(|| {
+            format!(
+                "the speed needs a sprocket/engine ratio of {g_mean:.4}, outside the forward ratio span at {:.0} rpm",
+                radps_to_rpm(w)
+            )
+        })?;
+    let rr = *sched.ratio(slot);
+    let e_avg = rr.stroke_for(g_mean);
+    let t = &v.transmission;
+    // Differential stroke for the wanted sprocket ratio difference (linear in d).
+    let probe = t
+        .sprocket_ratio(rr.range, [e_avg - 0.1, e_avg + 0.1])
+        .ok_or("transmission has no solution")?;
+    let per_d = (probe[1] - probe[0]) / 0.2;
+    let d = (g[1] - g[0]) / per_d;
+    let e = [e_avg - d, e_avg + d];
+    if e.iter().any(|x| x.abs() > sched.e_max + 1e-12) {
+        return Err(format!(
+            "the turn needs HSU strokes {:.2} / {:.2}, beyond the {:.2} limit",
+            e[0], e[1], sched.e_max
+        ));
+    }
+    let m = v.hull.mass_kg;
+    let gr = Grade::from_fraction(grade);
+    let c_rr = v.resistance.c_rr_pct(speed, surface);
+    let turn = v.steering.turn(&TurnInput {
+        mass_kg: m,
+        cos_grade: gr.cos,
+        mu: surface.mu_lateral,
+        c_rr_pct: c_rr,
+        speed_mps: speed,
+        yaw_rate_radps: omega,
+    });
+    if turn.lateral_skid {
+        return Err(format!(
+            "lateral acceleration {:.2} m/s² exceeds what the surface holds (mu g): the footprint slides",
+            turn.lateral_accel_mps2
+        ));
+    }
+    let rx = v.resistance.rolling_force_n(m, speed, gr, surface)
+        + Resistance::grade_force_n(m, gr)
+        + v.resistance.aero_force_n(speed)
+        + turn.longitudinal_drag_n;
+    let diff = -2.0 * turn.yaw_moment_nm / dp.tread_m;
+    let f = [0.5 * (rx - diff), 0.5 * (rx + diff)];
+    let adh = Steering::adhesion(
+        &SprocketForces {
+            left_n: f[0],
+            right_n: f[1],
+        },
+        &turn,
+        surface.mu_adhesion,
+    );
+    if adh.left_exceeded || adh.right_exceeded {
+        return Err(format!(
+            "a track force ({:.1} / {:.1} kN) exceeds adhesion",
+            f[0] / 1e3,
+            f[1] / 1e3
+        ));
+    }
+    let ts = [r * f[0], r * f[1]];
+    let op = t
+        .evaluate(rr.range, w, e, ts)
+        .ok_or("transmission has no solution")?;
+    let eng = v.engine.torque(w, th);
+    let fuel = v.engine.fuel_rate_kgps(w, &eng);
+    let name = t.network.ranges[rr.range].name.clone();
+    Ok(Candidate {
+        residual_nm: eng.net_nm - op.input_torque_nm,
+        point: SteadyPoint {
+            feasible: true,
+            reason: None,
+            speed_kph: mps_to_kph(speed),
+            grade_pct: grade * 100.0,
+            radius_m: radius,
+            throttle: th,
+            engine_rpm: radps_to_rpm(w),
+            range: name,
+            stroke: e,
+            pressure_bar: [op.pressure_pa[0] / 1e5, op.pressure_pa[1] / 1e5],
+            fuel_rate_lph: fuel * 3600.0 / v.engine.fuel_density_kg_per_l(),
+            track_force_kn: [f[0] / 1e3, f[1] / 1e3],
+            turn_moment_knm: turn.moment_nm / 1e3,
+            transmission_loss_kw: op.losses.total_w() / 1e3,
+        },
+    })
+}
