@@ -97,11 +97,8 @@ pub fn steady_point(
     surface: &Surface,
 ) -> SteadyPoint {
     let (kph, gpct) = (mps_to_kph(speed_mps), grade * 100.0);
-    if !(speed_mps.is_finite() && speed_mps > 0.0)
-        || !grade.is_finite()
-        || radius_m.is_nan()
-        || radius_m <= 0.0
-    {
+    let valid = speed_mps.is_finite() && speed_mps > 0.0 && grade.is_finite() && radius_m > 0.0;
+    if !valid {
         return SteadyPoint::infeasible(
             kph,
             gpct,
