@@ -145,7 +145,10 @@ impl<'v> Plant<'v> {
         let controls = controls.clamped();
         let w = x.y[idx::ENGINE];
         let eng = v.engine.torque(w, fuel_throttle);
-        let w_cmd = v.engine.scheduled_speed_radps(controls.throttle);
+        let w_cmd = self.controller.engine_target_radps(
+            v.engine.scheduled_speed_radps(controls.throttle),
+            controls.steer,
+        );
         let out = self
             .controller
             .update(&v.schedule, ctl, w, w_cmd, controls.steer, dt);

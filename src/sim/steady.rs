@@ -24,6 +24,8 @@ use crate::vehicle::transmission::controller::RangeSlot;
 const THROTTLE_SCAN: usize = 200;
 /// Relative margin that keeps a ratio-limited point just inside the top range's span.
 const RATIO_EDGE: f64 = 1e-9;
+/// Iterations of the steer-boost fixed point (it converges geometrically; a handful suffice).
+const STEER_BOOST_ITERATIONS: usize = 30;
 /// Bisection iterations on the throttle (2^-40 of the bracket).
 const BISECTION_STEPS: usize = 40;
 
@@ -154,6 +156,47 @@ pub fn steady_point(
     SteadyPoint::infeasible(kph, gpct, radius_m, last_reason)
 }
 
+/// Range, mean and differential stroke for sprocket speeds `s` at engine speed `w`.
+struct Kin {
+    slot: RangeSlot,
+    rr: crate::vehicle::transmission::controller::RangeRatio,
+    e_avg: f64,
+    d: f64,
+}
+
+fn kinematics(v: &Vehicle, s: [f64; 2], w: f64) -> Result<Kin, String> {
+    let g = [s[0] / w, s[1] / w];
+    let g_mean = 0.5 * (g[0] + g[1]);
+    let sched = &v.schedule;
+    let slot = (0..sched.forward.len())
+        .map(RangeSlot::Forward)
+        .find(|&sl| {
+            let rr = sched.ratio(sl);
+            let (lo, hi) = (rr.g_start().min(rr.g_end()), rr.g_start().max(rr.g_end()));
+            (lo..=hi).contains(&g_mean)
+        })
+        .ok_or_else(|| {
+            format!(
+                "the speed needs a sprocket/engine ratio of {g_mean:.4}, outside the forward ratio span at {:.0} rpm",
+                radps_to_rpm(w)
+            )
+        })?;
+    let rr = *sched.ratio(slot);
+    let e_avg = rr.stroke_for(g_mean);
+    // Differential stroke for the wanted sprocket ratio difference (linear in d).
+    let probe = v
+        .transmission
+        .sprocket_ratio(rr.range, [e_avg - 0.1, e_avg + 0.1])
+        .ok_or("transmission has no solution")?;
+    let per_d = (probe[1] - probe[0]) / 0.2;
+    Ok(Kin {
+        slot,
+        rr,
+        e_avg,
+        d: (g[1] - g[0]) / per_d,
+    })
+}
+
 fn candidate(
     v: &Vehicle,
     speed: f64,
@@ -181,35 +224,31 @@ fn candidate(
         .last()
         .map(|rr| rr.g_end())
         .unwrap_or(f64::INFINITY);
-    let w = v
+    let w_base = v
         .engine
         .scheduled_speed_radps(th)
         .max(0.5 * (s[0] + s[1]) / g_top * (1.0 + RATIO_EDGE));
-    let g = [s[0] / w, s[1] / w];
-    let g_mean = 0.5 * (g[0] + g[1]);
-    let sched = &v.schedule;
-    let slot = (0..sched.forward.len())
-        .map(RangeSlot::Forward)
-        .find(|&sl| {
-            let rr = sched.ratio(sl);
-            let (lo, hi) = (rr.g_start().min(rr.g_end()), rr.g_start().max(rr.g_end()));
-            (lo..=hi).contains(&g_mean)
-        })
-        .ok_or_else(|| {
-            format!(
-                "the speed needs a sprocket/engine ratio of {g_mean:.4}, outside the forward ratio span at {:.0} rpm",
-                radps_to_rpm(w)
-            )
-        })?;
-    let rr = *sched.ratio(slot);
-    let e_avg = rr.stroke_for(g_mean);
+    // The controller raises the engine target with the steer demand, and the demand (the yoke
+    // for the needed differential stroke) falls as the engine speeds up: a fixed point, reached
+    // by iteration (yoke ~ 1/w makes the map a contraction).
+    let controller = crate::vehicle::transmission::ratio_control::RatioController::new(
+        &v.transmission.control,
+        &v.schedule,
+    );
+    let mut w = w_base;
+    let mut kin = kinematics(v, s, w)?;
+    for _ in 0..STEER_BOOST_ITERATIONS {
+        let yoke = kin.d / v.schedule.yoke_scale(kin.slot, kin.e_avg);
+        let w_next = controller.engine_target_radps(w_base, yoke);
+        if (w_next - w).abs() <= 1e-9 * w {
+            break;
+        }
+        w = w_next;
+        kin = kinematics(v, s, w)?;
+    }
+    let (rr, e_avg, d) = (kin.rr, kin.e_avg, kin.d);
     let t = &v.transmission;
-    // Differential stroke for the wanted sprocket ratio difference (linear in d).
-    let probe = t
-        .sprocket_ratio(rr.range, [e_avg - 0.1, e_avg + 0.1])
-        .ok_or("transmission has no solution")?;
-    let per_d = (probe[1] - probe[0]) / 0.2;
-    let d = (g[1] - g[0]) / per_d;
+    let sched = &v.schedule;
     let e = [e_avg - d, e_avg + d];
     if e.iter().any(|x| x.abs() > sched.e_max + 1e-12) {
         return Err(format!(

@@ -4,7 +4,8 @@
 //! It is a discrete-time controller updated once per simulation step (sample and hold), like the
 //! HMPT500-3EC's electronic unit:
 //!
-//! 1. **Ratio loop.** With the scheduled engine speed `w_cmd` (from the throttle), the ratio demand
+//! 1. **Ratio loop.** With the scheduled engine speed `w_cmd` (from the throttle, raised to
+//!    `|yoke| * steer_boost` when the driver steers hard), the ratio demand
 //!    `g` moves by `dg/dt = (g + g_b) (w_E - w_cmd) / (w_cmd tau)`: a relative ratio rate equal to
 //!    the relative engine-speed error over `tau`. An engine above its schedule is loaded with more
 //!    ratio (the vehicle speeds up, the engine slows), one below is unloaded. `g_b` lets the loop
@@ -100,6 +101,7 @@ pub struct RatioController {
     tau_servo: f64,
     rate_max: f64,
     g_max: f64,
+    steer_boost_radps: f64,
 }
 
 impl RatioController {
@@ -112,12 +114,20 @@ impl RatioController {
             tau_servo: c.stroke_servo_time_constant_s,
             rate_max: c.stroke_rate_per_s,
             g_max,
+            steer_boost_radps: crate::units::rpm_to_radps(c.steer_boost_full_yoke_rpm),
         }
     }
 
     /// Largest forward ratio.
     pub fn g_max(&self) -> f64 {
         self.g_max
+    }
+
+    /// The engine speed the controller holds: the throttle's schedule `w_cmd`, raised with steer
+    /// demand to `|yoke| * steer_boost` (hydrostatic steering authority scales with pump speed).
+    #[inline]
+    pub fn engine_target_radps(&self, w_cmd: f64, yoke: f64) -> f64 {
+        w_cmd.max(yoke.abs().min(1.0) * self.steer_boost_radps)
     }
 
     /// Updates `st` for engine speed `w_e`, scheduled speed `w_cmd` (both rad/s) and yoke
@@ -132,7 +142,8 @@ impl RatioController {
         yoke: f64,
         dt: f64,
     ) -> ControllerOutput {
-        // 1. ratio loop
+        // 1. ratio loop, on the schedule raised by the steer demand
+        let w_cmd = self.engine_target_radps(w_cmd, yoke);
         let err = (w_e - w_cmd) / w_cmd;
         st.g_dem += dt * (st.g_dem.abs() + self.g_bias) * err / self.tau_ratio;
         // Anti-windup: the demand stays within what the stroke servos can reach in

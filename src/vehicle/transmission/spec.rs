@@ -182,6 +182,9 @@ pub struct ControlSpec {
     pub ratio_start_bias: f64,
     /// Time constant of the stroke servos, s.
     pub stroke_servo_time_constant_s: f64,
+    /// Engine speed the controller holds at full yoke (scaled linearly with yoke, never below the
+    /// throttle's schedule), rpm: hydrostatic steering authority is proportional to pump speed.
+    pub steer_boost_full_yoke_rpm: f64,
 }
 
 /// The whole transmission description.
