@@ -4,6 +4,7 @@
 //! Errors go to stderr with the file, key or line they concern and exit with status 1.
 
 mod maneuver;
+mod performance;
 mod transmission;
 
 use std::path::PathBuf;
@@ -40,6 +41,13 @@ pub enum Command {
     /// steer along a logistic ramp to a set radius (m), hold, exit. Reports the achieved radius,
     /// the steady speed, the straight and turning fuel rates (L/h) and the energy audit.
     Maneuver(maneuver::ManeuverArgs),
+    /// One steady operating point (all accelerations zero) at a speed (km/h), grade (%) and
+    /// optional radius (m): feasible, throttle, engine rpm, range, strokes, pressures (bar),
+    /// fuel rate (L/h), track forces (kN).
+    Steady(performance::SteadyArgs),
+    /// The validation sweeps: level top speed, speed on grade 0-60 %, 0-48 km/h time, and the
+    /// constant-speed radius sweep from straight to the minimum radius (fuel rate, L/h).
+    Performance(performance::PerformanceArgs),
 }
 
 /// Parses the command line, runs the command and maps errors to exit status 1.
@@ -60,6 +68,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Transmission(args)) => transmission::run(&vehicle, &args),
         Some(Command::Maneuver(args)) => maneuver::run(&vehicle, &args),
+        Some(Command::Steady(args)) => performance::run_steady(&vehicle, &args),
+        Some(Command::Performance(args)) => performance::run_performance(&vehicle, &args),
         None => {
             // The main job (dynamic-versus-quasi comparison) arrives with the quasi-dynamic
             // issue; until then the bare command shows the transmission table.

@@ -4,6 +4,7 @@
 pub mod audit;
 pub mod integrator;
 pub mod maneuver;
+pub mod performance;
 pub mod plant;
 pub mod run;
 pub mod state;

@@ -1,0 +1,191 @@
+//! The validation sweeps of `tracksim performance`: level top speed, speed on grade, 0-48 km/h
+//! acceleration, and the constant-speed radius sweep of the source paper's figure 5.
+
+use drivers::Controls;
+use serde::Serialize;
+
+use super::plant::Ground;
+use super::run::{SimError, Simulation};
+use super::steady::steady_point;
+use crate::units::{kph_to_mps, mps_to_kph};
+use crate::vehicle::model::Vehicle;
+use crate::vehicle::resistance::Grade;
+use crate::vehicle::surface::Surface;
+
+/// Bisection steps on speed or radius (2^-30 of the bracket).
+const BISECTION_STEPS: usize = 30;
+/// Largest speed searched, km/h (above any tracked vehicle's governed speed).
+const SPEED_SEARCH_MAX_KPH: f64 = 120.0;
+/// Smallest speed counted as moving on a grade, km/h.
+const SPEED_SEARCH_MIN_KPH: f64 = 0.5;
+/// Longest full-throttle run for the acceleration figure, s.
+const ACCEL_TIMEOUT_S: f64 = 120.0;
+/// Speed the acceleration figure is timed to, km/h (30 mph, the usual military figure).
+pub const ACCEL_TARGET_KPH: f64 = 48.0;
+
+/// One grade point.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct GradePoint {
+    /// Grade, percent.
+    pub grade_pct: f64,
+    /// Highest steady speed, km/h (0 when the grade cannot be climbed).
+    pub speed_kph: f64,
+}
+
+/// One radius point.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct RadiusPoint {
+    /// Radius, m (infinite for straight).
+    pub radius_m: f64,
+    /// Steady fuel rate, L/h.
+    pub fuel_rate_lph: f64,
+}
+
+/// What `tracksim performance --json` prints.
+#[derive(Debug, Clone, Serialize)]
+pub struct PerformanceReport {
+    /// Surface the sweeps run on.
+    pub surface: String,
+    /// Highest steady level-road speed, km/h.
+    pub top_speed_kph: f64,
+    /// Highest steady speed per grade.
+    pub speed_on_grade: Vec<GradePoint>,
+    /// Full-throttle time from rest to 48 km/h, s.
+    pub accel_0_48_s: f64,
+    /// Speed of the radius sweep, km/h.
+    pub radius_sweep_speed_kph: f64,
+    /// Smallest radius held in steady state at that speed, m.
+    pub min_radius_m: f64,
+    /// Fuel rate from straight to the minimum radius.
+    pub radius_sweep: Vec<RadiusPoint>,
+    /// Fuel rate at the minimum radius over the straight-ahead rate.
+    pub min_radius_fuel_ratio: f64,
+}
+
+/// Highest `x` in `[lo, hi]` for which `ok(x)` holds, assuming `ok(lo)` and a single change.
+fn highest(lo: f64, hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
+    let (mut a, mut b) = (lo, hi);
+    for _ in 0..BISECTION_STEPS {
+        let m = 0.5 * (a + b);
+        if ok(m) {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    a
+}
+
+/// Highest steady speed (km/h) on `grade` (rise/run), 0 when even the slowest speed fails.
+pub fn max_speed_kph(v: &Vehicle, grade: f64, surface: &Surface) -> f64 {
+    let ok = |kph: f64| steady_point(v, kph_to_mps(kph), grade, f64::INFINITY, surface).feasible;
+    if !ok(SPEED_SEARCH_MIN_KPH) {
+        return 0.0;
+    }
+    highest(SPEED_SEARCH_MIN_KPH, SPEED_SEARCH_MAX_KPH, ok)
+}
+
+/// Smallest radius (m) held in steady state at `speed_kph`, searched down from `r_max_m`.
+pub fn min_radius_m(v: &Vehicle, speed_kph: f64, surface: &Surface, r_max_m: f64) -> Option<f64> {
+    let ok = |r: f64| steady_point(v, kph_to_mps(speed_kph), 0.0, r, surface).feasible;
+    if !ok(r_max_m) {
+        return None;
+    }
+    // bisection on 1/R (curvature), which is where the constraints are smooth
+    let k = highest(1.0 / r_max_m, 1.0, |k| ok(1.0 / k));
+    Some(1.0 / k)
+}
+
+/// Full-throttle time from rest to `target_kph` on level `surface`, s.
+pub fn accel_time_s(
+    v: &Vehicle,
+    target_kph: f64,
+    surface: &Surface,
+    dt_s: f64,
+) -> Result<Option<f64>, SimError> {
+    let ground = Ground {
+        grade: Grade::LEVEL,
+        surface: *surface,
+    };
+    let mut sim = Simulation::new(v, dt_s);
+    let full = Controls {
+        throttle: 1.0,
+        brake: 0.0,
+        steer: 0.0,
+    };
+    while sim.state.t < ACCEL_TIMEOUT_S {
+        let s = sim.step(full, ground)?;
+        if mps_to_kph(s.speed_mps) >= target_kph {
+            return Ok(Some(sim.state.t));
+        }
+    }
+    Ok(None)
+}
+
+/// Runs every sweep on `surface`; the radius sweep at `sweep_speed_kph`.
+pub fn performance(
+    v: &Vehicle,
+    surface_name: &str,
+    sweep_speed_kph: f64,
+    grades_pct: &[f64],
+    dt_s: f64,
+) -> Result<PerformanceReport, String> {
+    let surface = v.surface(surface_name).map_err(|e| e.to_string())?;
+    let top = max_speed_kph(v, 0.0, &surface);
+    let speed_on_grade = grades_pct
+        .iter()
+        .map(|&g| GradePoint {
+            grade_pct: g,
+            speed_kph: max_speed_kph(v, g / 100.0, &surface),
+        })
+        .collect();
+    let accel = accel_time_s(v, ACCEL_TARGET_KPH, &surface, dt_s)
+        .map_err(|e| e.to_string())?
+        .unwrap_or(f64::NAN);
+    let straight = steady_point(v, kph_to_mps(sweep_speed_kph), 0.0, f64::INFINITY, &surface);
+    if !straight.feasible {
+        return Err(format!(
+            "the radius sweep speed {sweep_speed_kph} km/h cannot be held straight: {}",
+            straight.reason.unwrap_or_default()
+        ));
+    }
+    let r_min =
+        min_radius_m(v, sweep_speed_kph, &surface, RADIUS_SWEEP_START_M).unwrap_or(f64::NAN);
+    let mut radius_sweep = vec![RadiusPoint {
+        radius_m: f64::INFINITY,
+        fuel_rate_lph: straight.fuel_rate_lph,
+    }];
+    if r_min.is_finite() {
+        // geometric steps from the start radius down to the minimum
+        for i in 0..RADIUS_SWEEP_POINTS {
+            let f = i as f64 / (RADIUS_SWEEP_POINTS - 1) as f64;
+            let r = RADIUS_SWEEP_START_M * (r_min / RADIUS_SWEEP_START_M).powf(f);
+            let p = steady_point(v, kph_to_mps(sweep_speed_kph), 0.0, r, &surface);
+            if p.feasible {
+                radius_sweep.push(RadiusPoint {
+                    radius_m: r,
+                    fuel_rate_lph: p.fuel_rate_lph,
+                });
+            }
+        }
+    }
+    let last = radius_sweep
+        .last()
+        .map(|p| p.fuel_rate_lph)
+        .unwrap_or(f64::NAN);
+    Ok(PerformanceReport {
+        surface: surface_name.to_string(),
+        top_speed_kph: top,
+        speed_on_grade,
+        accel_0_48_s: accel,
+        radius_sweep_speed_kph: sweep_speed_kph,
+        min_radius_m: r_min,
+        radius_sweep,
+        min_radius_fuel_ratio: last / straight.fuel_rate_lph,
+    })
+}
+
+/// Largest radius of the sweep, m (beyond it the turn costs next to nothing).
+pub const RADIUS_SWEEP_START_M: f64 = 500.0;
+/// Points of the sweep between the start radius and the minimum.
+pub const RADIUS_SWEEP_POINTS: usize = 12;
