@@ -20,7 +20,7 @@ pub struct ManeuverArgs {
     #[arg(long, value_name = "NAME")]
     pub surface: Option<String>,
     /// Integration step, ms.
-    #[arg(long, default_value_t = 1.0, value_name = "MS")]
+    #[arg(long, default_value_t = 2.0, value_name = "MS")]
     pub dt_ms: f64,
     /// Print one JSON object instead of the table.
     #[arg(long)]

@@ -34,12 +34,22 @@ pub struct ManeuverOptions {
     pub timeout_s: f64,
     /// Rule that turns the relay-measured ultimate gain and period into speed-loop gains.
     pub tuning_rule: TuningRule,
+    /// Use this ultimate gain and period instead of measuring them (for step-size studies, where
+    /// the relay's own sampling would otherwise change the gains with the step).
+    pub speed_loop: Option<UltimateGain>,
 }
 
 impl Default for ManeuverOptions {
     /// Settle 10 s, hold 40 s (several seconds of transient, then a long steady window), 10 s
     /// straight after; 0.3 km/h speed band; a yoke ramp peaking at 0.2/s (full entry in a few
-    /// seconds, a driver's pace); a 2 s radius trim; a 1 ms step (see the convergence test).
+    /// seconds, a driver's pace); a 2 s radius trim; a 2 ms step.
+    ///
+    /// Step size, by the convergence study in `tests/sim_step_size.rs` (25 km/h, 50 m, the same
+    /// speed-loop gains at every step): between 4, 2 and 1 ms the turning fuel rate changes by
+    /// 0.07 % and 0.04 %, the straight fuel rate by 0.2 % and 0.04 %, the radius by 2.5 cm and
+    /// 0.4 cm, and the energy audit closes to 3.3e-4, 1.6e-4 and 7.8e-5; at 8 ms the speed loop
+    /// no longer settles (the explicit integrator and the 50 ms stroke
+    /// servos run out of margin). 2 ms keeps a factor of 2-4 to that limit.
     ///
     /// The speed-loop rule defaults to "no overshoot", not the paper's Pessen rule: measured on
     /// this plant, the Pessen and "some overshoot" gains put the speed loop into a slow limit
@@ -51,7 +61,7 @@ impl Default for ManeuverOptions {
     /// integral action. `tests/sim_maneuver.rs` keeps that finding checked.
     fn default() -> Self {
         Self {
-            dt_s: 1e-3,
+            dt_s: 2e-3,
             settle_s: 10.0,
             hold_s: 40.0,
             straight_after_s: 10.0,
@@ -60,9 +70,15 @@ impl Default for ManeuverOptions {
             trim_time_constant_s: 2.0,
             timeout_s: 400.0,
             tuning_rule: TuningRule::NoOvershoot,
+            speed_loop: None,
         }
     }
 }
+
+/// The driver acts every 10 ms (100 Hz) whatever the integration step, holding its controls in
+/// between, so the driver's own discretisation does not change with the step size (a human's
+/// corrections are slower still; the relay tuning runs at the same rate).
+pub const DRIVER_PERIOD_S: f64 = 0.01;
 
 /// Longest steer entry before the set radius counts as unreachable, s (a normal entry takes a
 /// few seconds at the default yoke rate).
@@ -140,12 +156,15 @@ pub fn run_maneuver(
         surface: surf,
     };
     let v_set = kph_to_mps(speed_kph);
-    let ug = relay_speed_loop(vehicle, ground, v_set, opts.dt_s)?.ok_or_else(|| {
-        ManeuverError::Infeasible(format!(
-            "the speed loop would not oscillate under relay feedback at {speed_kph} km/h: \
-             the speed is probably above what the vehicle reaches"
-        ))
-    })?;
+    let ug = match opts.speed_loop {
+        Some(ug) => ug,
+        None => relay_speed_loop(vehicle, ground, v_set, opts.dt_s)?.ok_or_else(|| {
+            ManeuverError::Infeasible(format!(
+                "the speed loop would not oscillate under relay feedback at {speed_kph} km/h: \
+                 the speed is probably above what the vehicle reaches"
+            ))
+        })?,
+    };
     let gains = opts.tuning_rule.gains(ug.ku, ug.tu);
     let plan = ManeuverPlan {
         speed_mps: v_set,
@@ -175,6 +194,8 @@ pub fn run_maneuver(
     let mut adhesion = 0usize;
     let mut tightest = f64::INFINITY;
     let sample_every = (0.1 / opts.dt_s).round().max(1.0) as usize;
+    let driver_every = (DRIVER_PERIOD_S / opts.dt_s).round().max(1.0) as usize;
+    let mut controls = drivers::Controls::default();
     let mut k = 0usize;
     loop {
         if sim.state.t > opts.timeout_s {
@@ -185,8 +206,10 @@ pub fn run_maneuver(
                 driver.phase()
             )));
         }
-        let obs = sim.observation(None);
-        let controls = driver.act(&obs, opts.dt_s);
+        if k.is_multiple_of(driver_every) {
+            let obs = sim.observation(None);
+            controls = driver.act(&obs, driver_every as f64 * opts.dt_s);
+        }
         let sig = sim.step(controls, ground)?;
         if sig.adhesion_exceeded {
             adhesion += 1;

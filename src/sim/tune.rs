@@ -54,13 +54,15 @@ pub fn relay_speed_loop(
     let mut throttle_avg = 0.0;
     let mut n_avg = 0usize;
     let mut pid = Pid::new(SETTLE_GAINS, 0.0, 1.0);
+    let every = (super::maneuver::DRIVER_PERIOD_S / dt_s).round().max(1.0) as usize;
+    let mut k = 0usize;
+    let mut c = Controls::default();
     while sim.state.t < SETTLE_S {
-        let v = sim.observation(None).speed_mps;
-        let c = Controls {
-            throttle: pid.update(speed_mps, v, dt_s),
-            brake: 0.0,
-            steer: 0.0,
-        };
+        if k.is_multiple_of(every) {
+            let v = sim.observation(None).speed_mps;
+            c.throttle = pid.update(speed_mps, v, every as f64 * dt_s);
+        }
+        k += 1;
         sim.step(c, ground)?;
         if sim.state.t > 0.75 * SETTLE_S {
             throttle_avg += c.throttle;
@@ -74,12 +76,16 @@ pub fn relay_speed_loop(
     };
     let t0 = sim.state.t;
     let mut last_sign = 0.0;
+    let mut relay = 1.0;
     let mut crossings: Vec<f64> = Vec::new();
     let (mut vmin, mut vmax) = (f64::INFINITY, f64::NEG_INFINITY);
     while sim.state.t - t0 < RELAY_TIMEOUT_S {
         let v = sim.observation(None).speed_mps;
         let e = speed_mps - v;
         let sign = if e >= 0.0 { 1.0 } else { -1.0 };
+        if k.is_multiple_of(every) {
+            relay = sign;
+        }
         if sign > 0.0 && last_sign < 0.0 {
             crossings.push(sim.state.t);
         }
@@ -91,11 +97,10 @@ pub fn relay_speed_loop(
         if crossings.len() > WARMUP_CYCLES + MEASURED_CYCLES {
             break;
         }
-        let c = Controls {
-            throttle: (u0 + sign * RELAY_AMPLITUDE).clamp(0.0, 1.0),
-            brake: 0.0,
-            steer: 0.0,
-        };
+        if k.is_multiple_of(every) {
+            c.throttle = (u0 + relay * RELAY_AMPLITUDE).clamp(0.0, 1.0);
+        }
+        k += 1;
         sim.step(c, ground)?;
     }
     if crossings.len() <= WARMUP_CYCLES + MEASURED_CYCLES
