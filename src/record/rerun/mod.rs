@@ -1,0 +1,404 @@
+//! [`RerunRecorder`]: a run recorded as a Rerun 0.36 `.rrd` file or streamed to a live viewer.
+//!
+//! The simulation thread only copies each sample into a preallocated block. Full blocks go over
+//! a bounded crossbeam channel to a writer thread ([`writer`]) that converts them into columns
+//! and hands them to the SDK with `send_columns`; emptied blocks come back over a return
+//! channel, so steady-state recording allocates nothing on the simulation thread. When the
+//! writer falls behind, the bounded channel makes the simulation wait (memory stays bounded).
+//!
+//! `begin` writes the static parts: series names and colours, course geometry, hull shapes and
+//! the blueprint ([`blueprint`]), which travels in the same stream and so lands in the file.
+//!
+//! Not bit-reproducible: Rerun stamps recording, chunk and row ids with random and wall-clock
+//! parts, so two `.rrd` files of the same run differ in bytes while holding the same data. Use
+//! the CSV recorder where bit-identical output matters.
+
+mod block;
+mod blueprint;
+pub mod entities;
+mod geometry;
+mod writer;
+
+use std::path::PathBuf;
+use std::thread::JoinHandle;
+
+use ::rerun::{RecordingStream, RecordingStreamBuilder};
+use crossbeam::channel::{bounded, Receiver, Sender};
+
+use self::block::Block;
+use self::writer::{Msg, WriterConfig};
+use super::recorder::check_profile;
+use super::signals::{is_entity_path, LOOKAHEAD_X_ENTITY, LOOKAHEAD_Y_ENTITY};
+use super::{EventLevel, Pose2, RecordError, RecordSummary, Recorder, RunMeta};
+
+/// Application id under which the viewer groups tracksim recordings.
+pub const APP_ID: &str = "tracksim";
+/// The address of a viewer started with plain `rerun` on this machine.
+pub const DEFAULT_VIEWER_URL: &str = ::rerun::DEFAULT_CONNECT_URL;
+
+/// Tuning of the Rerun recorder.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RerunOptions {
+    /// Sample rows per block (and so per chunk of each entity). 4096 matches the viewer's own
+    /// compaction target of about 4096 rows per chunk, so chunks need no re-splitting.
+    pub block_rows: usize,
+    /// Blocks that may wait in the channel before the simulation thread blocks.
+    pub blocks_in_flight: usize,
+    /// Scale of elevations in the 3-D view (1 = true scale; grades of a few percent look flat,
+    /// so a value of 5 to 20 makes the terrain readable).
+    pub elevation_exaggeration: f64,
+    /// Trail points per second of simulated time.
+    pub trail_rate_hz: f64,
+    /// Seconds of simulated time the trail spans.
+    pub trail_seconds: f64,
+}
+
+impl Default for RerunOptions {
+    fn default() -> Self {
+        Self {
+            block_rows: 4096,
+            blocks_in_flight: 4,
+            elevation_exaggeration: 1.0,
+            trail_rate_hz: 2.0,
+            trail_seconds: 60.0,
+        }
+    }
+}
+
+impl RerunOptions {
+    /// Options for a live viewer: small blocks (256 rows, 5 s at 50 Hz), so the viewer is
+    /// updated often; larger blocks would hold data back until a block fills.
+    pub fn live() -> Self {
+        Self {
+            block_rows: 256,
+            ..Self::default()
+        }
+    }
+}
+
+/// Where the recording goes; named in errors.
+#[derive(Debug, Clone)]
+enum Target {
+    File(PathBuf),
+    Viewer(String),
+}
+
+impl Target {
+    fn name(&self) -> String {
+        match self {
+            Self::File(p) => p.display().to_string(),
+            Self::Viewer(u) => u.clone(),
+        }
+    }
+
+    fn write_error(&self, message: String) -> RecordError {
+        match self {
+            Self::File(path) => RecordError::Write {
+                path: path.clone(),
+                message,
+            },
+            Self::Viewer(url) => RecordError::Viewer {
+                url: url.clone(),
+                message,
+            },
+        }
+    }
+}
+
+/// The simulation side of a started recording.
+struct Running {
+    n_signals: usize,
+    current: Block,
+    tx: Option<Sender<Msg>>,
+    free_rx: Receiver<Block>,
+    writer: Option<JoinHandle<Result<(), RecordError>>>,
+    /// Set when the writer has gone away; later samples are dropped.
+    dead: bool,
+}
+
+/// Records a run with Rerun; see the module docs.
+pub struct RerunRecorder {
+    rec: Option<RecordingStream>,
+    target: Target,
+    options: RerunOptions,
+    running: Option<Running>,
+    error: Option<RecordError>,
+    summary: RecordSummary,
+    last_distance_m: f64,
+}
+
+impl RerunRecorder {
+    /// Records into the `.rrd` file at `path` (created now, so a bad path fails here).
+    pub fn to_file(path: impl Into<PathBuf>, options: RerunOptions) -> Result<Self, RecordError> {
+        let path = path.into();
+        let rec = RecordingStreamBuilder::new(APP_ID)
+            .save(&path)
+            .map_err(|e| RecordError::Create {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+        Ok(Self::new(rec, Target::File(path), options))
+    }
+
+    /// Streams to a running viewer at `url` (e.g. [`DEFAULT_VIEWER_URL`]) over gRPC. The
+    /// connection is made in the background; if no viewer listens, `finish` reports it.
+    pub fn connect(url: &str, options: RerunOptions) -> Result<Self, RecordError> {
+        let rec = RecordingStreamBuilder::new(APP_ID)
+            .connect_grpc_opts(url)
+            .map_err(|e| RecordError::Viewer {
+                url: url.to_owned(),
+                message: e.to_string(),
+            })?;
+        Ok(Self::new(rec, Target::Viewer(url.to_owned()), options))
+    }
+
+    fn new(rec: RecordingStream, target: Target, options: RerunOptions) -> Self {
+        let summary = RecordSummary {
+            files: match &target {
+                Target::File(p) => vec![p.clone()],
+                Target::Viewer(_) => Vec::new(),
+            },
+            ..RecordSummary::default()
+        };
+        Self {
+            rec: Some(rec),
+            target,
+            options,
+            running: None,
+            error: None,
+            summary,
+            last_distance_m: 0.0,
+        }
+    }
+
+    fn latch(&mut self, e: RecordError) {
+        if self.error.is_none() {
+            self.error = Some(e);
+        }
+    }
+
+    /// Sends a message to the writer; on a dead writer marks the run dead (the cause comes
+    /// from joining the writer).
+    fn send(run: &mut Running, msg: Msg) {
+        if run.dead {
+            return;
+        }
+        match &run.tx {
+            Some(tx) if tx.send(msg).is_ok() => {}
+            _ => run.dead = true,
+        }
+    }
+
+    /// Ships the current block and takes an empty one from the pool.
+    fn ship(run: &mut Running) {
+        match run.free_rx.recv() {
+            Ok(next) => {
+                let full = std::mem::replace(&mut run.current, next);
+                Self::send(run, Msg::Block(full));
+            }
+            Err(_) => {
+                run.dead = true;
+                run.current.clear();
+            }
+        }
+    }
+
+    /// Flushes and closes; shared by `finish` and `Drop` so a run that ends early (error,
+    /// panic) still leaves its data in the file.
+    fn close(&mut self) -> Result<RecordSummary, RecordError> {
+        let Some(rec) = self.rec.take() else {
+            return Err(RecordError::Order("finish called twice"));
+        };
+        let mut first_error = self.error.take();
+        if let Some(mut run) = self.running.take() {
+            if run.current.rows() > 0 {
+                let last = std::mem::replace(&mut run.current, Block::new(0, 0));
+                Self::send(&mut run, Msg::Block(last));
+            }
+            run.tx = None; // closes the channel: the writer drains it and ends
+            if let Some(handle) = run.writer.take() {
+                let joined = match handle.join() {
+                    Ok(result) => result,
+                    Err(_) => Err(RecordError::WriterPanicked(self.target.name())),
+                };
+                if let Err(e) = joined {
+                    first_error.get_or_insert(e);
+                }
+            }
+        }
+        let flushed = rec.flush_blocking();
+        // Dropping the file sink finishes the file (footer with the chunk manifest).
+        rec.disconnect();
+        drop(rec);
+        if let Err(e) = flushed {
+            first_error.get_or_insert(self.target.write_error(e.to_string()));
+        }
+        if let Some(e) = first_error {
+            return Err(e);
+        }
+        let mut summary = std::mem::take(&mut self.summary);
+        summary.bytes = summary
+            .files
+            .iter()
+            .filter_map(|p| std::fs::metadata(p).ok())
+            .map(|m| m.len())
+            .sum();
+        Ok(summary)
+    }
+}
+
+impl Recorder for RerunRecorder {
+    fn begin(&mut self, meta: &RunMeta<'_>) -> Result<(), RecordError> {
+        if self.running.is_some() {
+            return Err(RecordError::Order("begin called twice"));
+        }
+        let Some(rec) = self.rec.clone() else {
+            return Err(RecordError::Order("begin called after finish"));
+        };
+        meta.signals.validate()?;
+        let o = self.options;
+        if o.block_rows == 0 || o.blocks_in_flight == 0 {
+            return Err(RecordError::Order("block_rows and blocks_in_flight must be >= 1"));
+        }
+        rec.send_recording_name(meta.run_name)
+            .map_err(geometry::rr_err)?;
+        geometry::log_series_styles(&rec, meta)?;
+        geometry::log_scene(&rec, meta, o.elevation_exaggeration)?;
+        geometry::log_temporal_styles(&rec)?;
+        blueprint::blueprint(&meta.signals)
+            .send(&rec, ::rerun::blueprint::BlueprintActivation::default())
+            .map_err(geometry::rr_err)?;
+
+        let n = meta.signals.len();
+        let lookahead = meta
+            .signals
+            .index_of(LOOKAHEAD_X_ENTITY)
+            .zip(meta.signals.index_of(LOOKAHEAD_Y_ENTITY));
+        let trail_period_s = if o.trail_rate_hz > 0.0 {
+            1.0 / o.trail_rate_hz
+        } else {
+            f64::INFINITY
+        };
+        let cfg = WriterConfig {
+            signals: meta.signals,
+            lookahead,
+            exaggeration: o.elevation_exaggeration,
+            trail_period_s,
+            trail_points: (o.trail_seconds * o.trail_rate_hz).ceil().max(2.0) as usize,
+        };
+        let (tx, rx) = bounded(o.blocks_in_flight);
+        // The pool: one block filling, `blocks_in_flight` queued, one being written.
+        let pool = o.blocks_in_flight + 1;
+        let (free_tx, free_rx) = bounded(pool);
+        for _ in 0..pool {
+            free_tx
+                .send(Block::new(o.block_rows, n))
+                .map_err(|_| RecordError::Order("block pool closed"))?;
+        }
+        let writer = std::thread::Builder::new()
+            .name("tracksim-rrd-writer".into())
+            .spawn(move || writer::run(rec, cfg, rx, free_tx))
+            .map_err(|e| self.target.write_error(format!("cannot start writer thread: {e}")))?;
+        self.running = Some(Running {
+            n_signals: n,
+            current: Block::new(o.block_rows, n),
+            tx: Some(tx),
+            free_rx,
+            writer: Some(writer),
+            dead: false,
+        });
+        Ok(())
+    }
+
+    #[inline]
+    fn record(&mut self, time_s: f64, distance_m: f64, pose: Pose2, values: &[f64]) {
+        let Some(run) = self.running.as_mut() else {
+            self.latch(RecordError::Order("record called before begin"));
+            return;
+        };
+        if run.dead {
+            return;
+        }
+        if values.len() != run.n_signals {
+            let e = RecordError::RowLength {
+                time_s,
+                expected: run.n_signals,
+                got: values.len(),
+            };
+            self.latch(e);
+            return;
+        }
+        run.current.push(time_s, distance_m, pose, values);
+        if run.current.is_full() {
+            Self::ship(run);
+        }
+        self.summary.rows += 1;
+        self.last_distance_m = distance_m;
+    }
+
+    fn event(&mut self, time_s: f64, level: EventLevel, text: &str) {
+        let distance_m = self.last_distance_m;
+        let Some(run) = self.running.as_mut() else {
+            self.latch(RecordError::Order("event called before begin"));
+            return;
+        };
+        Self::send(
+            run,
+            Msg::Event {
+                time_s,
+                distance_m,
+                level,
+                text: text.to_owned(),
+            },
+        );
+        self.summary.events += 1;
+    }
+
+    fn profile(
+        &mut self,
+        name: &str,
+        distance_m: &[f64],
+        series: &[(&str, &[f64])],
+    ) -> Result<(), RecordError> {
+        check_profile(name, distance_m, series)?;
+        let bad = |entity: &str| RecordError::BadSignal {
+            entity: entity.to_owned(),
+            reason: "is not a valid profile entity (lower-case [a-z0-9_] segments)".to_owned(),
+        };
+        if !is_entity_path(name) || name.contains('/') {
+            return Err(bad(name));
+        }
+        if let Some((key, _)) = series.iter().find(|(k, _)| !is_entity_path(k)) {
+            return Err(bad(key));
+        }
+        let Some(run) = self.running.as_mut() else {
+            return Err(RecordError::Order("profile called before begin"));
+        };
+        Self::send(
+            run,
+            Msg::Profile {
+                name: name.to_owned(),
+                distance_m: distance_m.to_vec(),
+                series: series
+                    .iter()
+                    .map(|(k, v)| ((*k).to_owned(), v.to_vec()))
+                    .collect(),
+            },
+        );
+        self.summary.profiles += 1;
+        Ok(())
+    }
+
+    fn finish(mut self: Box<Self>) -> Result<RecordSummary, RecordError> {
+        self.close()
+    }
+}
+
+impl Drop for RerunRecorder {
+    fn drop(&mut self) {
+        if self.rec.is_some() {
+            // Errors cannot be returned from drop; the data written so far is flushed.
+            let _ = self.close();
+        }
+    }
+}

@@ -1,0 +1,292 @@
+//! The writer thread: turns sample blocks into Rerun columns.
+//!
+//! Per block it builds the two time columns once (`sim_time`, `distance_cm`) and calls
+//! `send_columns` once per signal entity (one `Scalars` column each), once for each pose entity
+//! (`Transform3D` columns of translation and rotation about z), once for the look-ahead point
+//! and once for the trail. `send_columns` bypasses the SDK's row batcher, which is what makes it
+//! ~30x faster than row logging (`reference/rerun-build.md`). Emptied blocks go back to the
+//! simulation thread over the return channel.
+
+use std::collections::VecDeque;
+
+use ::rerun::{
+    EntityPath, LineStrip2D, LineStrip3D, LineStrips2D, LineStrips3D, Points2D, Points3D,
+    RecordingStream, Scalars, TextLog, TimeColumn, Transform3D,
+};
+use crossbeam::channel::{Receiver, Sender};
+
+use super::block::Block;
+use super::entities::*;
+use super::geometry::{heading_quaternion, log_driven_path, log_profile_style, rr_err};
+use crate::record::{EventLevel, RecordError, SignalSet};
+
+/// A message from the simulation thread to the writer.
+pub(super) enum Msg {
+    /// A block of samples (returned empty over the free channel).
+    Block(Block),
+    /// One event.
+    Event {
+        time_s: f64,
+        distance_m: f64,
+        level: EventLevel,
+        text: String,
+    },
+    /// A per-metre profile on the distance timeline.
+    Profile {
+        name: String,
+        distance_m: Vec<f64>,
+        series: Vec<(String, Vec<f64>)>,
+    },
+}
+
+/// What the writer needs to know about the run.
+pub(super) struct WriterConfig {
+    pub signals: SignalSet,
+    /// Row indices of the look-ahead point's x and y, when both signals exist.
+    pub lookahead: Option<(usize, usize)>,
+    /// Elevation scale of the 3-D scene.
+    pub exaggeration: f64,
+    /// Seconds of simulated time between trail points.
+    pub trail_period_s: f64,
+    /// Points kept in the trail.
+    pub trail_points: usize,
+}
+
+/// Course distance, m, to the `distance_cm` timeline's integer.
+#[inline]
+pub(super) fn to_cm(distance_m: f64) -> i64 {
+    // `as` saturates (NaN -> 0); a sim distance is far inside i64 range.
+    (distance_m * 100.0).round() as i64
+}
+
+struct Writer {
+    rec: RecordingStream,
+    cfg: WriterConfig,
+    entities: Vec<EntityPath>,
+    trail: VecDeque<[f32; 3]>,
+    next_trail_s: f64,
+    path: Vec<[f32; 2]>,
+}
+
+/// Runs the writer until the simulation side closes the channel; then writes the driven path.
+pub(super) fn run(
+    rec: RecordingStream,
+    cfg: WriterConfig,
+    rx: Receiver<Msg>,
+    free_tx: Sender<Block>,
+) -> Result<(), RecordError> {
+    let entities = cfg
+        .signals
+        .signals()
+        .iter()
+        .map(|s| EntityPath::from(s.entity))
+        .collect();
+    let mut w = Writer {
+        rec,
+        trail: VecDeque::with_capacity(cfg.trail_points + 1),
+        cfg,
+        entities,
+        next_trail_s: f64::NEG_INFINITY,
+        path: Vec::new(),
+    };
+    for msg in rx {
+        match msg {
+            Msg::Block(mut block) => {
+                let written = w.block(&block);
+                block.clear();
+                // The simulation side may already have stopped; a lost block is then moot.
+                let _ = free_tx.send(block);
+                written?;
+            }
+            Msg::Event {
+                time_s,
+                distance_m,
+                level,
+                text,
+            } => w.event(time_s, distance_m, level, &text)?,
+            Msg::Profile {
+                name,
+                distance_m,
+                series,
+            } => w.profile(&name, &distance_m, &series)?,
+        }
+    }
+    log_driven_path(&w.rec, &w.path)
+}
+
+impl Writer {
+    fn block(&mut self, b: &Block) -> Result<(), RecordError> {
+        let rows = b.rows();
+        if rows == 0 {
+            return Ok(());
+        }
+        let n = self.cfg.signals.len();
+        let t = TimeColumn::new_duration_secs(SIM_TIME, b.time_s.iter().copied());
+        let d = TimeColumn::new_sequence(DISTANCE_CM, b.distance_m.iter().map(|&m| to_cm(m)));
+        for (j, entity) in self.entities.iter().enumerate() {
+            let column = Scalars::new((0..rows).map(|i| b.values[i * n + j]))
+                .columns_of_unit_batches()
+                .map_err(rr_err)?;
+            self.rec
+                .send_columns(entity.clone(), [t.clone(), d.clone()], column)
+                .map_err(rr_err)?;
+        }
+        self.poses(b, &t, &d)?;
+        self.lookahead(b)?;
+        self.trail(b)
+    }
+
+    fn poses(&self, b: &Block, t: &TimeColumn, d: &TimeColumn) -> Result<(), RecordError> {
+        let ex = self.cfg.exaggeration;
+        let quats: Vec<_> = b.pose.iter().map(|p| heading_quaternion(p.heading)).collect();
+        let world = Transform3D::update_fields()
+            .with_many_translation(
+                b.pose
+                    .iter()
+                    .map(|p| [p.x as f32, p.y as f32, (p.z * ex) as f32]),
+            )
+            .with_many_quaternion(quats.iter().copied())
+            .columns_of_unit_batches()
+            .map_err(rr_err)?;
+        self.rec
+            .send_columns(WORLD_VEHICLE, [t.clone(), d.clone()], world)
+            .map_err(rr_err)?;
+        let map = Transform3D::update_fields()
+            .with_many_translation(b.pose.iter().map(|p| [p.x as f32, p.y as f32, 0.0]))
+            .with_many_quaternion(quats)
+            .columns_of_unit_batches()
+            .map_err(rr_err)?;
+        self.rec
+            .send_columns(MAP_VEHICLE, [t.clone(), d.clone()], map)
+            .map_err(rr_err)
+    }
+
+    fn lookahead(&self, b: &Block) -> Result<(), RecordError> {
+        let Some((ix, iy)) = self.cfg.lookahead else {
+            return Ok(());
+        };
+        let n = self.cfg.signals.len();
+        let xy = |i: usize| (b.values[i * n + ix], b.values[i * n + iy]);
+        // A driver without a look-ahead reports NaN: leave those rows out.
+        let rows: Vec<usize> = (0..b.rows())
+            .filter(|&i| {
+                let (x, y) = xy(i);
+                x.is_finite() && y.is_finite()
+            })
+            .collect();
+        if rows.is_empty() {
+            return Ok(());
+        }
+        let t = TimeColumn::new_duration_secs(SIM_TIME, rows.iter().map(|&i| b.time_s[i]));
+        let d = TimeColumn::new_sequence(DISTANCE_CM, rows.iter().map(|&i| to_cm(b.distance_m[i])));
+        let ex = self.cfg.exaggeration;
+        let p3 = Points3D::update_fields()
+            .with_positions(rows.iter().map(|&i| {
+                let (x, y) = xy(i);
+                [x as f32, y as f32, (b.pose[i].z * ex) as f32]
+            }))
+            .columns_of_unit_batches()
+            .map_err(rr_err)?;
+        self.rec
+            .send_columns(WORLD_LOOKAHEAD, [t.clone(), d.clone()], p3)
+            .map_err(rr_err)?;
+        let p2 = Points2D::update_fields()
+            .with_positions(rows.iter().map(|&i| {
+                let (x, y) = xy(i);
+                [x as f32, y as f32]
+            }))
+            .columns_of_unit_batches()
+            .map_err(rr_err)?;
+        self.rec
+            .send_columns(MAP_LOOKAHEAD, [t, d], p2)
+            .map_err(rr_err)
+    }
+
+    fn trail(&mut self, b: &Block) -> Result<(), RecordError> {
+        let ex = self.cfg.exaggeration;
+        let mut strips: Vec<Vec<[f32; 3]>> = Vec::new();
+        let mut times = Vec::new();
+        let mut dists = Vec::new();
+        for i in 0..b.rows() {
+            let ts = b.time_s[i];
+            if ts < self.next_trail_s {
+                continue;
+            }
+            self.next_trail_s = ts + self.cfg.trail_period_s;
+            let p = &b.pose[i];
+            self.trail
+                .push_back([p.x as f32, p.y as f32, (p.z * ex) as f32]);
+            if self.trail.len() > self.cfg.trail_points {
+                self.trail.pop_front();
+            }
+            self.path.push([p.x as f32, p.y as f32]);
+            strips.push(self.trail.iter().copied().collect());
+            times.push(ts);
+            dists.push(to_cm(b.distance_m[i]));
+        }
+        if strips.is_empty() {
+            return Ok(());
+        }
+        let t = TimeColumn::new_duration_secs(SIM_TIME, times);
+        let d = TimeColumn::new_sequence(DISTANCE_CM, dists);
+        let s3 = LineStrips3D::update_fields()
+            .with_strips(strips.iter().map(|s| LineStrip3D::from_iter(s.iter().copied())))
+            .columns_of_unit_batches()
+            .map_err(rr_err)?;
+        self.rec
+            .send_columns(WORLD_TRAIL, [t.clone(), d.clone()], s3)
+            .map_err(rr_err)?;
+        let s2 = LineStrips2D::update_fields()
+            .with_strips(
+                strips
+                    .iter()
+                    .map(|s| LineStrip2D::from_iter(s.iter().map(|p| [p[0], p[1]]))),
+            )
+            .columns_of_unit_batches()
+            .map_err(rr_err)?;
+        self.rec
+            .send_columns(MAP_TRAIL, [t, d], s2)
+            .map_err(rr_err)
+    }
+
+    fn event(
+        &self,
+        time_s: f64,
+        distance_m: f64,
+        level: EventLevel,
+        text: &str,
+    ) -> Result<(), RecordError> {
+        let t = TimeColumn::new_duration_secs(SIM_TIME, [time_s]);
+        let d = TimeColumn::new_sequence(DISTANCE_CM, [to_cm(distance_m)]);
+        let cols = TextLog::new(text)
+            .with_level(level.as_str())
+            .columns_of_unit_batches()
+            .map_err(rr_err)?;
+        self.rec.send_columns(EVENTS, [t, d], cols).map_err(rr_err)
+    }
+
+    fn profile(
+        &self,
+        name: &str,
+        distance_m: &[f64],
+        series: &[(String, Vec<f64>)],
+    ) -> Result<(), RecordError> {
+        let d = TimeColumn::new_sequence(DISTANCE_CM, distance_m.iter().map(|&m| to_cm(m)));
+        for (key, values) in series {
+            let entity = format!("{key}/{name}");
+            let signal = self
+                .cfg
+                .signals
+                .index_of(key)
+                .map(|i| &self.cfg.signals.signals()[i]);
+            log_profile_style(&self.rec, &entity, name, key, signal)?;
+            let cols = Scalars::new(values.iter().copied())
+                .columns_of_unit_batches()
+                .map_err(rr_err)?;
+            self.rec
+                .send_columns(entity.as_str(), [d.clone()], cols)
+                .map_err(rr_err)?;
+        }
+        Ok(())
+    }
+}
