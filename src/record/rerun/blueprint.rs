@@ -9,9 +9,10 @@ use ::rerun::blueprint::{
     Blueprint, BlueprintPanel, ContainerLike, Grid, Horizontal, SelectionPanel, Spatial2DView,
     Spatial3DView, Tabs, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
-use ::rerun::blueprint::components::PanelState;
+use ::rerun::blueprint::components::{PanelState, PlayState};
 
-use super::entities::{EVENTS, MAP, SIM_TIME, WORLD};
+use super::entities::{DISTANCE_CM, EVENTS, MAP, SIM_TIME, WORLD};
+use super::OpenOn;
 use crate::record::{Signal, SignalSet};
 
 /// Plots per tab up to which a tab stacks its plots in one column; more go in a 2-column grid.
@@ -81,8 +82,9 @@ fn group_tab(group: &str, plots: &[&Plot]) -> ContainerLike {
     }
 }
 
-/// The layout for a run with this signal set.
-pub(crate) fn blueprint(set: &SignalSet) -> Blueprint {
+/// The layout for a run with this signal set, opening on the `open_on` timeline, paused (a
+/// finished run is for reading; a playing cursor would make the plots follow it).
+pub(crate) fn blueprint(set: &SignalSet, open_on: OpenOn) -> Blueprint {
     let all = plots(set);
     let tabs = set.groups().into_iter().map(|g| {
         let in_group: Vec<&Plot> = all.iter().filter(|p| p.group == g).collect();
@@ -104,7 +106,15 @@ pub(crate) fn blueprint(set: &SignalSet) -> Blueprint {
         .with_auto_layout(false)
         .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
         .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
-        .with_time_panel(TimePanel::new().with_timeline(SIM_TIME))
+        .with_time_panel(
+            TimePanel::new()
+                .with_timeline(match open_on {
+                    OpenOn::SimTime => SIM_TIME,
+                    OpenOn::Distance => DISTANCE_CM,
+                })
+                .with_play_state(PlayState::Paused)
+                .with_state(PanelState::Collapsed),
+        )
 }
 
 #[cfg(test)]

@@ -74,23 +74,18 @@ pub(super) fn log_series_styles(rec: &RecordingStream, meta: &RunMeta<'_>) -> Re
     Ok(())
 }
 
-/// Logs the static style of a profile series at `entity` (`signal` when it overlays one).
-pub(super) fn log_profile_style(
-    rec: &RecordingStream,
-    entity: &str,
-    profile: &str,
-    series: &str,
-    signal: Option<&Signal>,
-) -> Result<(), RecordError> {
+/// The style of a profile series (`signal` when it overlays one). The writer logs it on the
+/// distance timeline only, at the profile's first point: a static style would make the entity
+/// exist on `sim_time` too, where it has no data, and the plot would flag it.
+pub(super) fn profile_style(profile: &str, series: &str, signal: Option<&Signal>) -> SeriesLines {
     let name = match signal {
         Some(s) => format!("{} ({profile}) [{}]", s.label, s.unit),
         None => format!("{series} ({profile})"),
     };
-    let style = SeriesLines::new()
+    SeriesLines::new()
         .with_names([name])
         .with_colors([color(PROFILE_COLOR)])
-        .with_widths([SERIES_WIDTH_UI]);
-    rec.log_static(entity, &style).map_err(rr_err)
+        .with_widths([SERIES_WIDTH_UI])
 }
 
 /// Logs the coordinate frames, the course in 3-D and on the map, and the hull shapes.

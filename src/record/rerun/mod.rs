@@ -51,6 +51,18 @@ pub struct RerunOptions {
     pub trail_rate_hz: f64,
     /// Seconds of simulated time the trail spans.
     pub trail_seconds: f64,
+    /// The timeline the viewer shows first.
+    pub open_on: OpenOn,
+}
+
+/// The timeline a recording opens on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum OpenOn {
+    /// Simulated time ([`entities::SIM_TIME`]).
+    #[default]
+    SimTime,
+    /// Course distance ([`entities::DISTANCE_CM`]), where the quasi-dynamic profile overlays.
+    Distance,
 }
 
 impl Default for RerunOptions {
@@ -61,6 +73,7 @@ impl Default for RerunOptions {
             elevation_exaggeration: 1.0,
             trail_rate_hz: 2.0,
             trail_seconds: 60.0,
+            open_on: OpenOn::SimTime,
         }
     }
 }
@@ -265,7 +278,7 @@ impl Recorder for RerunRecorder {
         geometry::log_series_styles(&rec, meta)?;
         geometry::log_scene(&rec, meta, o.elevation_exaggeration)?;
         geometry::log_temporal_styles(&rec)?;
-        blueprint::blueprint(&meta.signals)
+        blueprint::blueprint(&meta.signals, o.open_on)
             .send(&rec, ::rerun::blueprint::BlueprintActivation::default())
             .map_err(geometry::rr_err)?;
 
@@ -287,7 +300,8 @@ impl Recorder for RerunRecorder {
             trail_points: (o.trail_seconds * o.trail_rate_hz).ceil().max(2.0) as usize,
         };
         let (tx, rx) = bounded(o.blocks_in_flight);
-        // The pool: one block filling, `blocks_in_flight` queued, one being written.
+        // The pool: besides the block filling, enough spares for a full queue plus the one
+        // being written, so the simulation only waits when the writer is really behind.
         let pool = o.blocks_in_flight + 1;
         let (free_tx, free_rx) = bounded(pool);
         for _ in 0..pool {

@@ -17,7 +17,7 @@ use crossbeam::channel::{Receiver, Sender};
 
 use super::block::Block;
 use super::entities::*;
-use super::geometry::{heading_quaternion, log_driven_path, log_profile_style, rr_err};
+use super::geometry::{heading_quaternion, log_driven_path, profile_style, rr_err};
 use crate::record::{EventLevel, RecordError, SignalSet};
 
 /// A message from the simulation thread to the writer.
@@ -94,8 +94,9 @@ pub(super) fn run(
             Msg::Block(mut block) => {
                 let written = w.block(&block);
                 block.clear();
-                // The simulation side may already have stopped; a lost block is then moot.
-                let _ = free_tx.send(block);
+                // Never block here: once the simulation side is closing it takes no more
+                // blocks, and a full pool just means this one is not needed.
+                let _ = free_tx.try_send(block);
                 written?;
             }
             Msg::Event {
@@ -271,7 +272,11 @@ impl Writer {
         distance_m: &[f64],
         series: &[(String, Vec<f64>)],
     ) -> Result<(), RecordError> {
+        let Some(&first_m) = distance_m.first() else {
+            return Ok(());
+        };
         let d = TimeColumn::new_sequence(DISTANCE_CM, distance_m.iter().map(|&m| to_cm(m)));
+        let d0 = TimeColumn::new_sequence(DISTANCE_CM, [to_cm(first_m)]);
         for (key, values) in series {
             let entity = format!("{key}/{name}");
             let signal = self
@@ -279,7 +284,12 @@ impl Writer {
                 .signals
                 .index_of(key)
                 .map(|i| &self.cfg.signals.signals()[i]);
-            log_profile_style(&self.rec, &entity, name, key, signal)?;
+            let style = profile_style(name, key, signal)
+                .columns_of_unit_batches()
+                .map_err(rr_err)?;
+            self.rec
+                .send_columns(entity.as_str(), [d0.clone()], style)
+                .map_err(rr_err)?;
             let cols = Scalars::new(values.iter().copied())
                 .columns_of_unit_batches()
                 .map_err(rr_err)?;
