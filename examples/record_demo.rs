@@ -68,7 +68,10 @@ fn main() -> anyhow::Result<()> {
         };
         (Box::new(RerunRecorder::connect(&url, live)?), url)
     } else {
-        (Box::new(RerunRecorder::to_file(&out, options)?), out.clone())
+        (
+            Box::new(RerunRecorder::to_file(&out, options)?),
+            out.clone(),
+        )
     };
 
     let run = CircleRun::default();

@@ -83,7 +83,13 @@ impl CsvRecorder {
         }
     }
 
-    fn write_row(&mut self, time_s: f64, distance_m: f64, pose: Pose2, values: &[f64]) -> csv::Result<()> {
+    fn write_row(
+        &mut self,
+        time_s: f64,
+        distance_m: f64,
+        pose: Pose2,
+        values: &[f64],
+    ) -> csv::Result<()> {
         for v in [time_s, distance_m, pose.x, pose.y, pose.z, pose.heading]
             .into_iter()
             .chain(values.iter().copied())
@@ -175,7 +181,8 @@ impl Recorder for CsvRecorder {
         w.write_record(header).map_err(|e| write_err(&path, e))?;
         let mut num = ryu::Buffer::new();
         for (i, d) in distance_m.iter().enumerate() {
-            w.write_field(num.format(*d)).map_err(|e| write_err(&path, e))?;
+            w.write_field(num.format(*d))
+                .map_err(|e| write_err(&path, e))?;
             for (_, values) in series {
                 w.write_field(num.format(values[i]))
                     .map_err(|e| write_err(&path, e))?;
@@ -242,7 +249,11 @@ mod tests {
         let path = dir.path().join("run.csv");
         let mut rec: Box<dyn Recorder> = Box::new(CsvRecorder::create(&path).unwrap());
         rec.begin(&meta()).unwrap();
-        let rows = [[2100.5, 0.1], [2200.0, 1.0 / 3.0], [f64::MIN_POSITIVE, -7.25e30]];
+        let rows = [
+            [2100.5, 0.1],
+            [2200.0, 1.0 / 3.0],
+            [f64::MIN_POSITIVE, -7.25e30],
+        ];
         for (i, r) in rows.iter().enumerate() {
             let pose = Pose2 {
                 x: i as f64,
@@ -283,7 +294,17 @@ mod tests {
         rec.begin(&meta()).unwrap();
         rec.record(1.5, 0.0, Pose2::default(), &[1.0]);
         let err = rec.finish().unwrap_err();
-        assert!(matches!(err, RecordError::RowLength { expected: 2, got: 1, .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                RecordError::RowLength {
+                    expected: 2,
+                    got: 1,
+                    ..
+                }
+            ),
+            "{err}"
+        );
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! Decimation: which integration steps get recorded.
 //!
-//! Step `k` (0-based) is recorded when `k % every == 0`, with
+//! Step `k` (0-based) is recorded when `k` is a multiple of `every`, with
 //! `every = max(1, round(1 / (rate_hz * dt_s)))`; the achieved rate is `1 / (every * dt_s)`,
 //! which equals the request when `dt_s` divides the period exactly (1 ms steps and 50 Hz give
 //! `every = 20`).
@@ -12,9 +12,11 @@ use super::RecordError;
 /// Why 50 Hz: the fastest things worth seeing in a lap are the driver's steering corrections
 /// and the torque dip of a range shift, both of a few hertz (the driver model updates at tens
 /// of hertz at most); 50 Hz gives ten or more samples per period of a 5 Hz transient, so plots
-/// of shifts stay smooth. A 1 kHz integration step recorded in full would be 20x the file for
-/// no visible gain: at 50 Hz a 10-minute lap is 30,000 rows, about 1.2 M scalars for 40 signals
-/// (a few MiB of `.rrd`, see the record benchmark), which any viewer opens instantly.
+/// of shifts stay smooth (a shift of 0.3 s still gets 15 samples). The file is the cost: a
+/// Rerun sample costs about 23 to 30 bytes on disk (value, two time indexes and a row id,
+/// compressed; measured with `benches/record.rs` and `examples/record_demo.rs`), so a
+/// 10-minute lap of 40 signals is about 36 MB at 50 Hz and would be 0.7 GB recorded at a 1 kHz
+/// step, 20x the file for no visible gain.
 pub const DEFAULT_RECORD_RATE_HZ: f64 = 50.0;
 
 /// Says which steps of a fixed-step run are recorded.
@@ -56,7 +58,7 @@ impl Decimator {
     /// True when step `k` is recorded.
     #[inline]
     pub fn records(&self, k: u64) -> bool {
-        k % self.every == 0
+        k.is_multiple_of(self.every)
     }
 
     /// Steps per recorded sample.
@@ -100,7 +102,13 @@ mod tests {
 
     #[test]
     fn rejects_non_positive_or_nan() {
-        for (dt, rate) in [(0.0, 50.0), (-1e-3, 50.0), (f64::NAN, 50.0), (1e-3, 0.0), (1e-3, f64::INFINITY)] {
+        for (dt, rate) in [
+            (0.0, 50.0),
+            (-1e-3, 50.0),
+            (f64::NAN, 50.0),
+            (1e-3, 0.0),
+            (1e-3, f64::INFINITY),
+        ] {
             assert!(Decimator::new(dt, rate).is_err(), "dt {dt} rate {rate}");
         }
     }

@@ -125,7 +125,9 @@ impl SignalSet {
                 if other.entity == s.entity {
                     return Err(bad(s.entity, "appears twice in the signal set"));
                 }
-                let nested = |a: &str, b: &str| b.len() > a.len() && b.starts_with(a) && b.as_bytes()[a.len()] == b'/';
+                let nested = |a: &str, b: &str| {
+                    b.len() > a.len() && b.starts_with(a) && b.as_bytes()[a.len()] == b'/'
+                };
                 if nested(s.entity, other.entity) || nested(other.entity, s.entity) {
                     return Err(bad(
                         s.entity,

@@ -5,11 +5,11 @@
 //! (first entity segment, in signal-set order); inside a tab, signals that share a unit share
 //! one plot (left and right track speeds together), each plot on its own value axis.
 
+use ::rerun::blueprint::components::{PanelState, PlayState};
 use ::rerun::blueprint::{
     Blueprint, BlueprintPanel, ContainerLike, Grid, Horizontal, SelectionPanel, Spatial2DView,
     Spatial3DView, Tabs, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
-use ::rerun::blueprint::components::{PanelState, PlayState};
 
 use super::entities::{DISTANCE_CM, EVENTS, MAP, SIM_TIME, WORLD};
 use super::OpenOn;
@@ -82,9 +82,10 @@ fn group_tab(group: &str, plots: &[&Plot]) -> ContainerLike {
     }
 }
 
-/// The layout for a run with this signal set, opening on the `open_on` timeline, paused (a
-/// finished run is for reading; a playing cursor would make the plots follow it).
-pub(crate) fn blueprint(set: &SignalSet, open_on: OpenOn) -> Blueprint {
+/// The layout for a run with this signal set, opening on the `open_on` timeline. A file opens
+/// paused (a finished run is for reading; a playing cursor would drag the plots along); a live
+/// stream follows the newest data.
+pub(crate) fn blueprint(set: &SignalSet, open_on: OpenOn, live: bool) -> Blueprint {
     let all = plots(set);
     let tabs = set.groups().into_iter().map(|g| {
         let in_group: Vec<&Plot> = all.iter().filter(|p| p.group == g).collect();
@@ -112,7 +113,11 @@ pub(crate) fn blueprint(set: &SignalSet, open_on: OpenOn) -> Blueprint {
                     OpenOn::SimTime => SIM_TIME,
                     OpenOn::Distance => DISTANCE_CM,
                 })
-                .with_play_state(PlayState::Paused)
+                .with_play_state(if live {
+                    PlayState::Following
+                } else {
+                    PlayState::Paused
+                })
                 .with_state(PanelState::Collapsed),
         )
 }

@@ -61,7 +61,10 @@ pub(super) fn heading_quaternion(heading: f64) -> Quaternion {
 }
 
 /// Logs the static names and colours of every signal's series.
-pub(super) fn log_series_styles(rec: &RecordingStream, meta: &RunMeta<'_>) -> Result<(), RecordError> {
+pub(super) fn log_series_styles(
+    rec: &RecordingStream,
+    meta: &RunMeta<'_>,
+) -> Result<(), RecordError> {
     for plot in plots(&meta.signals) {
         for (i, s) in plot.signals.iter().enumerate() {
             let style = SeriesLines::new()

@@ -1,13 +1,13 @@
 //! [`RerunRecorder`]: a run recorded as a Rerun 0.36 `.rrd` file or streamed to a live viewer.
 //!
 //! The simulation thread only copies each sample into a preallocated block. Full blocks go over
-//! a bounded crossbeam channel to a writer thread ([`writer`]) that converts them into columns
+//! a bounded crossbeam channel to a writer thread (`writer.rs`) that converts them into columns
 //! and hands them to the SDK with `send_columns`; emptied blocks come back over a return
 //! channel, so steady-state recording allocates nothing on the simulation thread. When the
 //! writer falls behind, the bounded channel makes the simulation wait (memory stays bounded).
 //!
 //! `begin` writes the static parts: series names and colours, course geometry, hull shapes and
-//! the blueprint ([`blueprint`]), which travels in the same stream and so lands in the file.
+//! the blueprint (`blueprint.rs`), which travels in the same stream and so lands in the file.
 //!
 //! Not bit-reproducible: Rerun stamps recording, chunk and row ids with random and wall-clock
 //! parts, so two `.rrd` files of the same run differ in bytes while holding the same data. Use
@@ -19,8 +19,10 @@ pub mod entities;
 mod geometry;
 mod writer;
 
+use std::net::{SocketAddr, TcpStream, ToSocketAddrs};
 use std::path::PathBuf;
 use std::thread::JoinHandle;
+use std::time::Duration;
 
 use ::rerun::{RecordingStream, RecordingStreamBuilder};
 use crossbeam::channel::{bounded, Receiver, Sender};
@@ -35,6 +37,11 @@ use super::{EventLevel, Pose2, RecordError, RecordSummary, Recorder, RunMeta};
 pub const APP_ID: &str = "tracksim";
 /// The address of a viewer started with plain `rerun` on this machine.
 pub const DEFAULT_VIEWER_URL: &str = ::rerun::DEFAULT_CONNECT_URL;
+
+/// How long `connect` waits for the viewer's port to accept a TCP connection.
+const VIEWER_PROBE_TIMEOUT: Duration = Duration::from_secs(2);
+/// Upper bound on the final flush to a live viewer (a file is always flushed to the end).
+const VIEWER_FLUSH_TIMEOUT: Duration = Duration::from_secs(60);
 
 /// Tuning of the Rerun recorder.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,7 +115,10 @@ impl Target {
         match self {
             Self::File(path) => RecordError::Write {
                 path: path.clone(),
-                message,
+                message: format!(
+                    "{message} (the SDK's file writer stops at its first failed write, e.g. \
+                     a full disk; what was written before stays readable)"
+                ),
             },
             Self::Viewer(url) => RecordError::Viewer {
                 url: url.clone(),
@@ -153,9 +163,32 @@ impl RerunRecorder {
         Ok(Self::new(rec, Target::File(path), options))
     }
 
-    /// Streams to a running viewer at `url` (e.g. [`DEFAULT_VIEWER_URL`]) over gRPC. The
-    /// connection is made in the background; if no viewer listens, `finish` reports it.
+    /// Streams to a running viewer at `url` (e.g. [`DEFAULT_VIEWER_URL`]) over gRPC.
+    ///
+    /// The viewer's port is probed first: the SDK's gRPC client retries a missing viewer
+    /// forever and, once its 100-message queue is full, blocks the sender, which would stall
+    /// the run. So a viewer that is not listening is an error here, naming the URL.
     pub fn connect(url: &str, options: RerunOptions) -> Result<Self, RecordError> {
+        let viewer_err = |message: String| RecordError::Viewer {
+            url: url.to_owned(),
+            message,
+        };
+        let uri: ::rerun::external::re_uri::ProxyUri = url
+            .parse()
+            .map_err(|e| viewer_err(format!("not a Rerun gRPC proxy URL: {e}")))?;
+        let host_port = format!("{}:{}", uri.origin.format_host(), uri.origin.port);
+        let addrs: Vec<SocketAddr> = host_port
+            .to_socket_addrs()
+            .map_err(|e| viewer_err(format!("cannot resolve {host_port}: {e}")))?
+            .collect();
+        if !addrs
+            .iter()
+            .any(|a| TcpStream::connect_timeout(a, VIEWER_PROBE_TIMEOUT).is_ok())
+        {
+            return Err(viewer_err(format!(
+                "no viewer listens at {host_port} (start one with `rerun`)"
+            )));
+        }
         let rec = RecordingStreamBuilder::new(APP_ID)
             .connect_grpc_opts(url)
             .map_err(|e| RecordError::Viewer {
@@ -239,7 +272,10 @@ impl RerunRecorder {
                 }
             }
         }
-        let flushed = rec.flush_blocking();
+        let flushed = match self.target {
+            Target::File(_) => rec.flush_blocking(),
+            Target::Viewer(_) => rec.flush_with_timeout(VIEWER_FLUSH_TIMEOUT),
+        };
         // Dropping the file sink finishes the file (footer with the chunk manifest).
         rec.disconnect();
         drop(rec);
@@ -271,16 +307,22 @@ impl Recorder for RerunRecorder {
         meta.signals.validate()?;
         let o = self.options;
         if o.block_rows == 0 || o.blocks_in_flight == 0 {
-            return Err(RecordError::Order("block_rows and blocks_in_flight must be >= 1"));
+            return Err(RecordError::Order(
+                "block_rows and blocks_in_flight must be >= 1",
+            ));
         }
         rec.send_recording_name(meta.run_name)
             .map_err(geometry::rr_err)?;
         geometry::log_series_styles(&rec, meta)?;
         geometry::log_scene(&rec, meta, o.elevation_exaggeration)?;
         geometry::log_temporal_styles(&rec)?;
-        blueprint::blueprint(&meta.signals, o.open_on)
-            .send(&rec, ::rerun::blueprint::BlueprintActivation::default())
-            .map_err(geometry::rr_err)?;
+        blueprint::blueprint(
+            &meta.signals,
+            o.open_on,
+            matches!(self.target, Target::Viewer(_)),
+        )
+        .send(&rec, ::rerun::blueprint::BlueprintActivation::default())
+        .map_err(geometry::rr_err)?;
 
         let n = meta.signals.len();
         let lookahead = meta
@@ -312,7 +354,10 @@ impl Recorder for RerunRecorder {
         let writer = std::thread::Builder::new()
             .name("tracksim-rrd-writer".into())
             .spawn(move || writer::run(rec, cfg, rx, free_tx))
-            .map_err(|e| self.target.write_error(format!("cannot start writer thread: {e}")))?;
+            .map_err(|e| {
+                self.target
+                    .write_error(format!("cannot start writer thread: {e}"))
+            })?;
         self.running = Some(Running {
             n_signals: n,
             current: Block::new(o.block_rows, n),

@@ -139,7 +139,11 @@ impl Writer {
 
     fn poses(&self, b: &Block, t: &TimeColumn, d: &TimeColumn) -> Result<(), RecordError> {
         let ex = self.cfg.exaggeration;
-        let quats: Vec<_> = b.pose.iter().map(|p| heading_quaternion(p.heading)).collect();
+        let quats: Vec<_> = b
+            .pose
+            .iter()
+            .map(|p| heading_quaternion(p.heading))
+            .collect();
         let world = Transform3D::update_fields()
             .with_many_translation(
                 b.pose
@@ -231,7 +235,11 @@ impl Writer {
         let t = TimeColumn::new_duration_secs(SIM_TIME, times);
         let d = TimeColumn::new_sequence(DISTANCE_CM, dists);
         let s3 = LineStrips3D::update_fields()
-            .with_strips(strips.iter().map(|s| LineStrip3D::from_iter(s.iter().copied())))
+            .with_strips(
+                strips
+                    .iter()
+                    .map(|s| LineStrip3D::from_iter(s.iter().copied())),
+            )
             .columns_of_unit_batches()
             .map_err(rr_err)?;
         self.rec
@@ -245,9 +253,7 @@ impl Writer {
             )
             .columns_of_unit_batches()
             .map_err(rr_err)?;
-        self.rec
-            .send_columns(MAP_TRAIL, [t, d], s2)
-            .map_err(rr_err)
+        self.rec.send_columns(MAP_TRAIL, [t, d], s2).map_err(rr_err)
     }
 
     fn event(
