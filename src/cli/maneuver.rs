@@ -2,6 +2,7 @@
 
 use clap::Args;
 
+use super::record_run::{RecordTarget, RunRecorder};
 use super::{print_json, VehicleSource};
 use crate::sim::maneuver::{run_maneuver, ManeuverOptions, ManeuverReport};
 use crate::vehicle::model::Vehicle;
@@ -22,6 +23,12 @@ pub struct ManeuverArgs {
     /// Integration step, ms.
     #[arg(long, default_value_t = 2.0, value_name = "MS")]
     pub dt_ms: f64,
+    /// Write every signal to this Rerun recording (.rrd); open it with the Rerun viewer.
+    #[arg(long, value_name = "FILE")]
+    pub rrd: Option<std::path::PathBuf>,
+    /// Recording rate, Hz (the step rate is 500 Hz at the default 2 ms step).
+    #[arg(long, default_value_t = crate::record::DEFAULT_RECORD_RATE_HZ, value_name = "HZ")]
+    pub record_hz: f64,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -41,14 +48,30 @@ pub fn run(vehicle: &VehicleSource, args: &ManeuverArgs) -> anyhow::Result<()> {
         dt_s: args.dt_ms * 1e-3,
         ..ManeuverOptions::default()
     };
-    let rep = run_maneuver(
+    let target = RecordTarget {
+        rrd: args.rrd.clone(),
+        rate_hz: args.record_hz,
+        ..RecordTarget::default()
+    };
+    let name = format!("maneuver {} km/h {} m", args.speed_kph, args.radius_m);
+    let mut rec = RunRecorder::open(&target, &v, &name, &[], false, opts.dt_s)?;
+    let result = run_maneuver(
         &v,
         args.speed_kph,
         args.radius_m,
         &surface,
         &opts,
-        &mut |_, _, _| {},
-    )?;
+        &mut |sim, s, d| rec.step(sim, s, d, 0.0),
+    );
+    if let Err(e) = &result {
+        rec.event(f64::NAN, crate::record::EventLevel::Error, &e.to_string());
+    }
+    // Finish the recording first, so a failed run still leaves what it recorded.
+    let written = rec.finish()?;
+    let rep = result?;
+    if args.rrd.is_some() && !args.json {
+        println!("recorded: {written}");
+    }
     if args.json {
         print_json(&rep)
     } else {

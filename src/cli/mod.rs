@@ -5,6 +5,7 @@
 
 mod maneuver;
 mod performance;
+pub mod record_run;
 mod transmission;
 
 use std::path::PathBuf;

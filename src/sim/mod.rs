@@ -7,6 +7,7 @@ pub mod maneuver;
 pub mod performance;
 pub mod plant;
 pub mod run;
+pub mod signals;
 pub mod state;
 pub mod steady;
 pub mod tune;

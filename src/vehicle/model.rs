@@ -26,6 +26,12 @@ pub struct HullSpec {
     pub yaw_inertia_kgm2: f64,
     /// Largest service-brake torque per sprocket, N·m.
     pub brake_torque_max_nm: f64,
+    /// Hull length, m (for drawing).
+    pub length_m: f64,
+    /// Width over the tracks, m (for drawing).
+    pub width_m: f64,
+    /// Height, m (for drawing).
+    pub height_m: f64,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -72,6 +78,9 @@ impl Vehicle {
         hc.positive("mass_kg", core.hull.mass_kg)?;
         hc.positive("yaw_inertia_kgm2", core.hull.yaw_inertia_kgm2)?;
         hc.non_negative("brake_torque_max_nm", core.hull.brake_torque_max_nm)?;
+        hc.positive("length_m", core.hull.length_m)?;
+        hc.positive("width_m", core.hull.width_m)?;
+        hc.positive("height_m", core.hull.height_m)?;
         let (tf, transmission) = TransmissionFile::load(file, text)?;
         let parts = PlantPartsSpec::from_toml(file, text)?;
         let engine = Engine::from_spec(&parts.engine, &c.sub("engine"))?;

@@ -1,0 +1,129 @@
+//! Attaching a recorder to a run from the command line: `--rrd FILE` (a Rerun recording),
+//! `--connect [URL]` (stream to a running viewer), `--csv FILE`, or nothing (null recorder).
+
+use std::path::PathBuf;
+
+use drivers::DriverTelemetry;
+
+use crate::record::{
+    CsvRecorder, Decimator, EventLevel, Footprint, NullRecorder, Pose2, Recorder, RerunOptions,
+    RerunRecorder, RunMeta,
+};
+use crate::sim::plant::StepSignals;
+use crate::sim::run::Simulation;
+use crate::sim::signals::{fill_row, plant_signal_set, N_SIGNALS};
+use crate::sim::state::idx;
+use crate::vehicle::model::Vehicle;
+
+/// Where a run's signals go.
+#[derive(Debug, Clone, Default)]
+pub struct RecordTarget {
+    /// A `.rrd` file.
+    pub rrd: Option<PathBuf>,
+    /// A running viewer's URL.
+    pub connect: Option<String>,
+    /// A CSV file.
+    pub csv: Option<PathBuf>,
+    /// Recording rate, Hz.
+    pub rate_hz: f64,
+}
+
+/// A recorder with its decimator and row buffer, fed step by step.
+pub struct RunRecorder {
+    rec: Box<dyn Recorder>,
+    dec: Decimator,
+    k: u64,
+    row: [f64; N_SIGNALS],
+    density: f64,
+    last_range: Option<usize>,
+}
+
+impl RunRecorder {
+    /// Opens the target and writes the static parts (signal names, course, hull footprint).
+    pub fn open(
+        target: &RecordTarget,
+        vehicle: &Vehicle,
+        run_name: &str,
+        course: &[[f64; 3]],
+        closed: bool,
+        dt_s: f64,
+    ) -> anyhow::Result<Self> {
+        let mut rec: Box<dyn Recorder> = if let Some(p) = &target.rrd {
+            Box::new(RerunRecorder::to_file(p.clone(), RerunOptions::default())?)
+        } else if let Some(url) = &target.connect {
+            Box::new(RerunRecorder::connect(url, RerunOptions::live())?)
+        } else if let Some(p) = &target.csv {
+            Box::new(CsvRecorder::create(p.clone())?)
+        } else {
+            Box::new(NullRecorder)
+        };
+        rec.begin(&RunMeta {
+            run_name,
+            signals: plant_signal_set(),
+            course,
+            course_closed: closed,
+            footprint: Footprint {
+                length_m: vehicle.hull.length_m,
+                width_m: vehicle.hull.width_m,
+                height_m: vehicle.hull.height_m,
+            },
+        })?;
+        Ok(Self {
+            rec,
+            dec: Decimator::new(dt_s, target.rate_hz)?,
+            k: 0,
+            row: [0.0; N_SIGNALS],
+            density: vehicle.engine.fuel_density_kg_per_l(),
+            last_range: None,
+        })
+    }
+
+    /// Records one step (decimated) and the events it carries (range shifts).
+    pub fn step(&mut self, sim: &Simulation<'_>, s: &StepSignals, d: &DriverTelemetry, z_m: f64) {
+        let t = sim.state.t;
+        if self.last_range.is_some_and(|r| r != s.range) {
+            let name = &sim.plant.vehicle.transmission.network.ranges[s.range].name;
+            self.rec.event(
+                t,
+                EventLevel::Info,
+                &format!("range shift to {name} at {:.1} km/h", s.speed_mps * 3.6),
+            );
+        }
+        self.last_range = Some(s.range);
+        if s.adhesion_exceeded && self.dec.records(self.k) {
+            self.rec
+                .event(t, EventLevel::Warn, "a track force exceeds adhesion");
+        }
+        if self.dec.records(self.k) {
+            fill_row(s, &sim.state, d, self.density, &mut self.row);
+            let y = &sim.state.y;
+            self.rec.record(
+                t,
+                y[idx::DISTANCE],
+                Pose2 {
+                    x: y[idx::X],
+                    y: y[idx::Y],
+                    z: z_m,
+                    heading: y[idx::HEADING],
+                },
+                &self.row,
+            );
+        }
+        self.k += 1;
+    }
+
+    /// Records an event.
+    pub fn event(&mut self, t: f64, level: EventLevel, text: &str) {
+        self.rec.event(t, level, text);
+    }
+
+    /// Flushes and closes; returns a description of what was written.
+    pub fn finish(self) -> anyhow::Result<String> {
+        let s = self.rec.finish()?;
+        Ok(s.files
+            .iter()
+            .map(|f| f.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", "))
+    }
+}
