@@ -10,12 +10,14 @@
 //! counter-clockwise from east; a positive yoke (or lateral offset, or curvature) means left.
 #![warn(missing_docs)]
 
+pub mod follower;
 pub mod logistic;
 pub mod observation;
 pub mod path;
 pub mod pid;
 pub mod scripted;
 
+pub use follower::{FollowerParams, PathFollower};
 pub use observation::{Controls, Observation, Pose};
 pub use path::{PathPoint, PathPreview, Projection};
 pub use pid::{Pid, PidGains, TuningRule};

@@ -3,6 +3,7 @@
 //! Every command prints a table for people and, with `--json`, one JSON object for scripts.
 //! Errors go to stderr with the file, key or line they concern and exit with status 1.
 
+mod lap;
 mod maneuver;
 mod performance;
 pub mod record_run;
@@ -49,6 +50,10 @@ pub enum Command {
     /// The validation sweeps: level top speed, speed on grade 0-60 %, 0-48 km/h time, and the
     /// constant-speed radius sweep from straight to the minimum radius (fuel rate, L/h).
     Performance(performance::PerformanceArgs),
+    /// Dynamic laps with the PID path follower: the fully dynamic model drives the course
+    /// centreline at a target speed (km/h). Reports completion, lap time (s), average speed
+    /// (km/h), fuel (L, L/100 km) and cross-track error (m).
+    Lap(lap::LapArgs),
 }
 
 /// Parses the command line, runs the command and maps errors to exit status 1.
@@ -70,6 +75,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Transmission(args)) => transmission::run(&vehicle, &args),
         Some(Command::Maneuver(args)) => maneuver::run(&vehicle, &args),
         Some(Command::Steady(args)) => performance::run_steady(&vehicle, &args),
+        Some(Command::Lap(args)) => lap::run(&vehicle, &args),
         Some(Command::Performance(args)) => performance::run_performance(&vehicle, &args),
         None => {
             // The main job (dynamic-versus-quasi comparison) arrives with the quasi-dynamic

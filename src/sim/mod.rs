@@ -3,6 +3,7 @@
 
 pub mod audit;
 pub mod integrator;
+pub mod lap;
 pub mod maneuver;
 pub mod performance;
 pub mod plant;

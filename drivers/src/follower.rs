@@ -1,0 +1,196 @@
+//! The PID path follower: steers the hull along the course centreline and holds a planned speed,
+//! acting only through throttle, brake and yoke.
+//!
+//! **Lateral.** A yaw-rate command from path-curvature feed-forward plus a Stanley-type
+//! correction of heading and cross-track error (steering-course-driver.md 4.3, skid-steer form):
+//!
+//! ```text
+//! Omega_cmd = V kappa_path(s + V t_p) - (psi_e + atan(k_e e / (|V| + v_s))) / tau_h
+//! ```
+//!
+//! then an inner yaw-rate loop to the yoke: `yoke = Omega_cmd / G_hat + PI(Omega_cmd - Omega)`,
+//! where `G_hat` is the yaw rate per unit yoke the driver has seen (learned online, like a driver
+//! getting the feel of the vehicle; the driver knows nothing of gears).
+//!
+//! **Longitudinal.** The allowed speed ahead is the least of the target and `sqrt(a_y,max / |kappa|)`
+//! over the preview distance, brought back to now by the braking limit
+//! (`v_now <= sqrt(v_allow^2 + 2 b d)`); the set point follows it through the jerk-limited
+//! trajectory generator (`traj`, velocity interface); a PID turns the speed error into throttle
+//! (output >= 0) or brake (output < 0).
+
+use traj::{Input, Limits, Otg, State};
+
+use crate::observation::{Controls, Observation};
+use crate::path::wrap_angle;
+use crate::pid::{Pid, PidGains};
+use crate::{Driver, DriverTelemetry};
+
+/// The follower's parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FollowerParams {
+    /// Target (cruise) speed, m/s.
+    pub target_speed_mps: f64,
+    /// Largest lateral acceleration planned in turns, m/s².
+    pub lateral_accel_max_mps2: f64,
+    /// Planned acceleration limit, m/s².
+    pub accel_max_mps2: f64,
+    /// Planned braking limit (positive), m/s².
+    pub decel_max_mps2: f64,
+    /// Planned jerk limit, m/s³.
+    pub jerk_max_mps3: f64,
+    /// How far ahead the speed planner looks, m.
+    pub preview_m: f64,
+    /// Sample spacing of the speed preview, m.
+    pub preview_step_m: f64,
+    /// Curvature feed-forward preview time, s.
+    pub feedforward_time_s: f64,
+    /// Cross-track gain `k_e` of the Stanley term, 1/s... (dimensionless with `V`).
+    pub cross_track_gain: f64,
+    /// Softening speed `v_s` of the Stanley term, m/s.
+    pub softening_speed_mps: f64,
+    /// Heading-correction time constant `tau_h`, s.
+    pub heading_time_constant_s: f64,
+    /// Yaw-rate loop gains (yoke per rad/s).
+    pub yaw_gains: PidGains,
+    /// Initial guess of the yaw rate per unit yoke, rad/s (refined online).
+    pub yaw_per_yoke_initial: f64,
+    /// Speed-loop gains (throttle per m/s).
+    pub speed_gains: PidGains,
+}
+
+/// Below this yoke magnitude the yaw-rate-per-yoke estimate is not updated (too little signal).
+const GAIN_LEARN_MIN_YOKE: f64 = 0.05;
+/// Low-pass factor of the yaw-per-yoke estimate per update.
+const GAIN_LEARN_RATE: f64 = 0.02;
+
+/// The path follower.
+#[derive(Debug, Clone)]
+pub struct PathFollower {
+    p: FollowerParams,
+    speed_pid: Pid,
+    yaw_pid: Pid,
+    otg: Option<Otg>,
+    plan: State,
+    yaw_per_yoke: f64,
+    yoke: f64,
+    hint: Option<f64>,
+    telemetry: DriverTelemetry,
+}
+
+impl PathFollower {
+    /// A follower with parameters `p`.
+    pub fn new(p: FollowerParams) -> Self {
+        Self {
+            p,
+            speed_pid: Pid::new(p.speed_gains, -1.0, 1.0),
+            yaw_pid: Pid::new(p.yaw_gains, -1.0, 1.0),
+            otg: None,
+            plan: State::default(),
+            yaw_per_yoke: p.yaw_per_yoke_initial,
+            yoke: 0.0,
+            hint: None,
+            telemetry: DriverTelemetry::default(),
+        }
+    }
+
+    /// The allowed speed now from the curvature ahead of `station` (m/s).
+    fn allowed_speed(&self, path: &dyn crate::PathPreview, station: f64) -> f64 {
+        let p = &self.p;
+        let mut v = p.target_speed_mps;
+        let n = (p.preview_m / p.preview_step_m).ceil() as usize;
+        for i in 0..=n {
+            let d = i as f64 * p.preview_step_m;
+            if !path.is_closed() && station + d > path.length_m() {
+                break;
+            }
+            let k = path.point_at(station + d).curvature_per_m.abs();
+            let v_turn = if k > 0.0 {
+                (p.lateral_accel_max_mps2 / k).sqrt()
+            } else {
+                f64::INFINITY
+            };
+            let v_here = v_turn.min(p.target_speed_mps);
+            v = v.min((v_here * v_here + 2.0 * p.decel_max_mps2 * d).sqrt());
+        }
+        v
+    }
+}
+
+impl Driver for PathFollower {
+    fn name(&self) -> &str {
+        "pid-path-follower"
+    }
+
+    fn reset(&mut self) {
+        *self = Self::new(self.p);
+    }
+
+    fn act(&mut self, obs: &Observation<'_>, dt: f64) -> Controls {
+        let Some(path) = obs.path else {
+            return Controls {
+                throttle: 0.0,
+                brake: 1.0,
+                steer: 0.0,
+            };
+        };
+        let p = self.p;
+        let pose = obs.pose;
+        let proj = path.project(pose.x_m, pose.y_m, pose.heading_rad, self.hint);
+        self.hint = Some(proj.station_m);
+        let v = obs.speed_mps;
+        // Lateral.
+        let ahead = path.point_at(proj.station_m + v.max(0.0) * p.feedforward_time_s);
+        let psi_e = wrap_angle(proj.heading_error_rad);
+        let e = proj.lateral_m;
+        let correction = (psi_e
+            + (p.cross_track_gain * e / (v.abs() + p.softening_speed_mps)).atan())
+            / p.heading_time_constant_s;
+        let yaw_cmd = v * ahead.curvature_per_m - correction;
+        if self.yoke.abs() > GAIN_LEARN_MIN_YOKE && v.abs() > p.softening_speed_mps {
+            let g = obs.yaw_rate_rps / self.yoke;
+            if g > 0.0 {
+                self.yaw_per_yoke += GAIN_LEARN_RATE * (g - self.yaw_per_yoke);
+            }
+        }
+        let ff = yaw_cmd / self.yaw_per_yoke;
+        let fb = self.yaw_pid.update(yaw_cmd, obs.yaw_rate_rps, dt);
+        self.yoke = (ff + fb).clamp(-1.0, 1.0);
+        // Longitudinal.
+        let v_allow = self.allowed_speed(path, proj.station_m);
+        let limits = Limits::new(p.target_speed_mps * 1.5, p.accel_max_mps2, p.jerk_max_mps3)
+            .with_min_acceleration(-p.decel_max_mps2)
+            .with_min_velocity(0.0);
+        if self.otg.is_none() {
+            self.otg = Otg::new(dt).ok();
+        }
+        if self.plan.velocity == 0.0 && self.plan.acceleration == 0.0 {
+            self.plan.velocity = v.max(0.0);
+        }
+        let input = Input::velocity(self.plan, v_allow, 0.0, limits);
+        match self.otg.as_mut().map(|o| o.update(&input)) {
+            Some(Ok((_, next))) => self.plan = next,
+            // without a plan (invalid period or limits) the set point is the allowed speed
+            _ => self.plan = State::new(0.0, v_allow, 0.0),
+        }
+        let u = self.speed_pid.update(self.plan.velocity, v, dt);
+        let (throttle, brake) = if u >= 0.0 { (u, 0.0) } else { (0.0, -u) };
+        let look = path.point_at(proj.station_m + (v.max(0.0) * p.feedforward_time_s).max(1.0));
+        self.telemetry = DriverTelemetry {
+            target_speed_mps: self.plan.velocity,
+            cross_track_m: e,
+            heading_error_rad: psi_e,
+            lookahead_x_m: look.x_m,
+            lookahead_y_m: look.y_m,
+            station_m: proj.station_m,
+        };
+        Controls {
+            throttle,
+            brake,
+            steer: self.yoke,
+        }
+    }
+
+    fn telemetry(&self) -> DriverTelemetry {
+        self.telemetry
+    }
+}

@@ -1,0 +1,139 @@
+//! `tracksim lap`: dynamic laps with the PID path follower.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+
+use super::record_run::{RecordTarget, RunRecorder};
+use super::{print_json, VehicleSource};
+use crate::course::{Course, Direction};
+use crate::sim::lap::{run_lap, LapOptions, LapReport};
+use crate::vehicle::model::Vehicle;
+
+/// Driving direction round a loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DirectionArg {
+    /// Clockwise seen from above.
+    Cw,
+    /// Counter-clockwise.
+    Ccw,
+}
+
+/// Options of `tracksim lap`.
+#[derive(Debug, Clone, Args)]
+pub struct LapArgs {
+    /// Course: a built-in name (munson, straight-2km, circle-50m, figure-eight, grade-ramp,
+    /// double-lane-change) or a CSV / GPX / segment-TOML file.
+    #[arg(long, default_value = "munson", value_name = "NAME|PATH")]
+    pub course: String,
+    /// Target speed, km/h.
+    #[arg(long, default_value_t = 30.0, value_name = "KPH")]
+    pub speed_kph: f64,
+    /// Laps to measure (closed courses), after a 300 m run-in.
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub laps: usize,
+    /// Direction round a loop (default: the course file's own direction).
+    #[arg(long, value_enum)]
+    pub direction: Option<DirectionArg>,
+    /// Write every signal and the course to this Rerun recording (.rrd).
+    #[arg(long, value_name = "FILE")]
+    pub rrd: Option<PathBuf>,
+    /// Recording rate, Hz.
+    #[arg(long, default_value_t = crate::record::DEFAULT_RECORD_RATE_HZ, value_name = "HZ")]
+    pub record_hz: f64,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Loads a built-in or file course.
+pub fn load_course(name: &str) -> anyhow::Result<Course> {
+    if Course::builtin_names().contains(&name) {
+        return Ok(Course::builtin(name)?);
+    }
+    Ok(Course::load(name)?)
+}
+
+/// Runs the command.
+pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
+    let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
+    let mut course = load_course(&args.course)?;
+    if let Some(d) = args.direction {
+        let want = match d {
+            DirectionArg::Cw => Direction::Cw,
+            DirectionArg::Ccw => Direction::Ccw,
+        };
+        match course.direction() {
+            Direction::Neither => anyhow::bail!(
+                "--direction needs a closed loop with net turning; `{}` has none",
+                args.course
+            ),
+            have if have != want => course = course.reversed(),
+            _ => {}
+        }
+    }
+    if args.laps == 0 {
+        anyhow::bail!("--laps must be at least 1");
+    }
+    let opts = LapOptions {
+        laps: args.laps,
+        ..LapOptions::default()
+    };
+    let geometry: Vec<[f64; 3]> = (0..course.sample_count())
+        .map(|i| [course.x_m()[i], course.y_m()[i], course.z_m()[i]])
+        .collect();
+    let target = RecordTarget {
+        rrd: args.rrd.clone(),
+        rate_hz: args.record_hz,
+        ..RecordTarget::default()
+    };
+    let name = format!("{} lap {} km/h", course.name(), args.speed_kph);
+    let mut rec = RunRecorder::open(&target, &v, &name, &geometry, course.is_closed(), opts.dt_s)?;
+    let wall = std::time::Instant::now();
+    let result = run_lap(&v, &course, args.speed_kph, &opts, &mut |sim, s, d| {
+        let z = if d.station_m.is_finite() {
+            drivers::PathPreview::point_at(&course, d.station_m).z_m
+        } else {
+            0.0
+        };
+        rec.step(sim, s, d, z)
+    });
+    let wall_s = wall.elapsed().as_secs_f64();
+    if let Err(e) = &result {
+        rec.event(f64::NAN, crate::record::EventLevel::Error, &e.to_string());
+    }
+    let written = rec.finish()?;
+    let mut rep = result?;
+    rep.wall_time_s = wall_s;
+    if args.json {
+        return print_json(&rep);
+    }
+    print_table(&rep);
+    if args.rrd.is_some() {
+        println!("recorded: {written}");
+    }
+    Ok(())
+}
+
+fn print_table(r: &LapReport) {
+    println!("Lap of {} at {} km/h target", r.course, r.target_kph);
+    println!(
+        "  completed: {}  distance {:.0} m  lap time {:.1} s  average {:.2} km/h",
+        r.completed, r.distance_m, r.lap_time_s, r.avg_speed_kph
+    );
+    println!(
+        "  fuel {:.3} L = {:.1} L/100 km",
+        r.fuel_l, r.fuel_l_per_100km
+    );
+    println!(
+        "  cross-track RMS {:.3} m, max {:.3} m",
+        r.cross_track_rms_m, r.cross_track_max_m
+    );
+    println!(
+        "  simulated {:.1} s in {:.3} s wall ({:.0}x real time); energy audit closure {:.1e}",
+        r.sim_time_s,
+        r.wall_time_s,
+        r.sim_time_s / r.wall_time_s,
+        r.audit.closure_error
+    );
+}

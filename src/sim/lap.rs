@@ -1,0 +1,224 @@
+//! Dynamic laps: the PID path follower drives the fully dynamic model around a course.
+
+use drivers::{
+    Driver, DriverTelemetry, FollowerParams, PathFollower, PathPreview, PidGains, Pose, TuningRule,
+};
+use serde::Serialize;
+
+use super::audit::EnergyAudit;
+use super::maneuver::{ManeuverError, StepHook, DRIVER_PERIOD_S};
+use super::plant::Ground;
+use super::run::Simulation;
+use super::state::idx;
+use super::tune::relay_speed_loop;
+use crate::course::Course;
+use crate::units::{kph_to_mps, mps_to_kph, G};
+use crate::vehicle::model::Vehicle;
+use crate::vehicle::resistance::Grade;
+
+/// Lap settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LapOptions {
+    /// Integration step, s.
+    pub dt_s: f64,
+    /// Laps to measure (closed courses).
+    pub laps: usize,
+    /// Run-in before the start line on a closed course, m: the measured lap is flying.
+    pub run_in_m: f64,
+    /// Speed-loop tuning rule.
+    pub tuning_rule: TuningRule,
+}
+
+impl Default for LapOptions {
+    /// 2 ms step (see `ManeuverOptions`), one lap, 300 m run-in (enough to reach 50 km/h at
+    /// full throttle), the "no overshoot" speed-loop rule.
+    fn default() -> Self {
+        Self {
+            dt_s: 2e-3,
+            laps: 1,
+            run_in_m: 300.0,
+            tuning_rule: TuningRule::NoOvershoot,
+        }
+    }
+}
+
+/// What `tracksim lap --json` prints.
+#[derive(Debug, Clone, Serialize)]
+pub struct LapReport {
+    /// Course name.
+    pub course: String,
+    /// Target speed, km/h.
+    pub target_kph: f64,
+    /// Whether the measured distance was completed.
+    pub completed: bool,
+    /// Measured distance along the course, m.
+    pub distance_m: f64,
+    /// Time for the measured distance, s (per lap on a loop: total / laps).
+    pub lap_time_s: f64,
+    /// Average speed over the measured distance, km/h.
+    pub avg_speed_kph: f64,
+    /// Fuel over the measured distance, L.
+    pub fuel_l: f64,
+    /// Fuel economy, L/100 km.
+    pub fuel_l_per_100km: f64,
+    /// RMS cross-track error over the measured distance, m.
+    pub cross_track_rms_m: f64,
+    /// Largest cross-track error over the measured distance, m.
+    pub cross_track_max_m: f64,
+    /// Simulated time of the whole run including the run-in, s.
+    pub sim_time_s: f64,
+    /// Wall-clock time, s (filled in by the caller).
+    pub wall_time_s: f64,
+    /// Energy audit of the measured part.
+    pub audit: EnergyAudit,
+}
+
+/// Driver parameters for a target speed: the lateral and speed-planning values of
+/// steering-course-driver.md sections 4.2-4.5 (Stanley-type skid-steer law, 0.3 g turn speed,
+/// +1.0 / -1.5 m/s² passes) and the measured speed-loop gains.
+pub fn follower_params(target_mps: f64, speed_gains: PidGains) -> FollowerParams {
+    FollowerParams {
+        target_speed_mps: target_mps,
+        lateral_accel_max_mps2: 0.3 * G,
+        accel_max_mps2: 1.0,
+        decel_max_mps2: 1.5,
+        jerk_max_mps3: 1.0,
+        preview_m: 150.0,
+        preview_step_m: 2.0,
+        feedforward_time_s: 0.5,
+        cross_track_gain: 1.0,
+        softening_speed_mps: 1.0,
+        heading_time_constant_s: 1.0,
+        yaw_gains: PidGains {
+            kp: 0.5,
+            ki: 0.5,
+            kd: 0.0,
+        },
+        yaw_per_yoke_initial: 0.5,
+        speed_gains,
+    }
+}
+
+/// Drives `course` at `target_kph` with the PID path follower.
+pub fn run_lap(
+    vehicle: &Vehicle,
+    course: &Course,
+    target_kph: f64,
+    opts: &LapOptions,
+    hook: &mut StepHook<'_>,
+) -> Result<LapReport, ManeuverError> {
+    if !(target_kph.is_finite() && target_kph > 0.0) {
+        return Err(ManeuverError::Infeasible(format!(
+            "--speed-kph must be a positive speed, found {target_kph}"
+        )));
+    }
+    let surface = vehicle
+        .surface(&vehicle.default_surface)
+        .map_err(|e| ManeuverError::Infeasible(e.to_string()))?;
+    let level = Ground {
+        grade: Grade::LEVEL,
+        surface,
+    };
+    let v_set = kph_to_mps(target_kph);
+    let ug = relay_speed_loop(vehicle, level, v_set, opts.dt_s)?.ok_or_else(|| {
+        ManeuverError::Infeasible(format!(
+            "the speed loop would not oscillate under relay feedback at {target_kph} km/h"
+        ))
+    })?;
+    let mut driver =
+        PathFollower::new(follower_params(v_set, opts.tuning_rule.gains(ug.ku, ug.tu)));
+    let length = course.length_m();
+    let closed = course.is_closed();
+    let (start, measure_from, measure_len) = if closed {
+        let run_in = opts.run_in_m.min(length);
+        (length - run_in, run_in, opts.laps as f64 * length)
+    } else {
+        (0.0, 0.0, length)
+    };
+    let p0 = course.point_at(start);
+    let mut sim = Simulation::new(vehicle, opts.dt_s);
+    sim.set_pose(Pose {
+        x_m: p0.x_m,
+        y_m: p0.y_m,
+        heading_rad: p0.heading_rad,
+    });
+    let driver_every = (DRIVER_PERIOD_S / opts.dt_s).round().max(1.0) as usize;
+    let mut controls = drivers::Controls::default();
+    let mut hint = Some(start);
+    let mut station = start;
+    let mut progress = 0.0;
+    let mut measuring: Option<(f64, [f64; super::state::N_STATES], f64)> = None;
+    let (mut ct_sq, mut ct_max, mut ct_n) = (0.0, 0.0_f64, 0usize);
+    // A generous time limit: the measured distance at a quarter of the target speed.
+    let timeout = (measure_from + measure_len) / (0.25 * v_set) + 120.0;
+    let mut k = 0usize;
+    loop {
+        if sim.state.t > timeout {
+            break;
+        }
+        let pose = sim.pose();
+        let proj = course.project(pose.x_m, pose.y_m, pose.heading_rad, hint);
+        hint = Some(proj.station_m);
+        let mut ds = proj.station_m - station;
+        if closed {
+            if ds > 0.5 * length {
+                ds -= length;
+            } else if ds < -0.5 * length {
+                ds += length;
+            }
+        }
+        station = proj.station_m;
+        progress += ds;
+        if measuring.is_none() && progress >= measure_from {
+            measuring = Some((sim.state.t, sim.state.y, sim.kinetic_energy_j()));
+        }
+        if measuring.is_some() {
+            ct_sq += proj.lateral_m * proj.lateral_m;
+            ct_max = ct_max.max(proj.lateral_m.abs());
+            ct_n += 1;
+            if progress >= measure_from + measure_len {
+                break;
+            }
+        }
+        let ground = Ground {
+            grade: Grade::from_fraction(proj.point.grade),
+            surface,
+        };
+        if k.is_multiple_of(driver_every) {
+            let obs = sim.observation(Some(course as &dyn PathPreview));
+            controls = driver.act(&obs, driver_every as f64 * opts.dt_s);
+        }
+        let sig = sim.step(controls, ground)?;
+        let tel: DriverTelemetry = driver.telemetry();
+        hook(&sim, &sig, &tel);
+        k += 1;
+    }
+    let Some((t0, y0, ke0)) = measuring else {
+        return Err(ManeuverError::Infeasible(format!(
+            "the vehicle never reached the start line ({:.0} m driven in {:.0} s)",
+            progress, sim.state.t
+        )));
+    };
+    let completed = progress >= measure_from + measure_len - 1e-6;
+    let dist = (progress - measure_from).max(0.0);
+    let time = sim.state.t - t0;
+    let density = vehicle.engine.fuel_density_kg_per_l();
+    let fuel_l = (sim.state.y[idx::FUEL] - y0[idx::FUEL]) / density;
+    let audit = EnergyAudit::between(&y0, &sim.state.y, ke0, sim.kinetic_energy_j());
+    let laps = if closed { opts.laps.max(1) as f64 } else { 1.0 };
+    Ok(LapReport {
+        course: course.name().to_string(),
+        target_kph,
+        completed,
+        distance_m: dist,
+        lap_time_s: time / laps,
+        avg_speed_kph: mps_to_kph(dist / time),
+        fuel_l,
+        fuel_l_per_100km: fuel_l / (dist / 1e5),
+        cross_track_rms_m: (ct_sq / ct_n.max(1) as f64).sqrt(),
+        cross_track_max_m: ct_max,
+        sim_time_s: sim.state.t,
+        wall_time_s: f64::NAN,
+        audit,
+    })
+}
