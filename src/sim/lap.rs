@@ -10,7 +10,7 @@ use super::maneuver::{ManeuverError, StepHook, DRIVER_PERIOD_S};
 use super::plant::Ground;
 use super::run::Simulation;
 use super::state::idx;
-use super::tune::relay_speed_loop;
+use super::tune::{relay_speed_loop, UltimateGain};
 use crate::course::Course;
 use crate::units::{kph_to_mps, mps_to_kph, G};
 use crate::vehicle::model::Vehicle;
@@ -27,6 +27,8 @@ pub struct LapOptions {
     pub run_in_m: f64,
     /// Speed-loop tuning rule.
     pub tuning_rule: TuningRule,
+    /// Use this ultimate gain and period instead of measuring them by relay first.
+    pub speed_loop: Option<UltimateGain>,
 }
 
 impl Default for LapOptions {
@@ -38,6 +40,7 @@ impl Default for LapOptions {
             laps: 1,
             run_in_m: 300.0,
             tuning_rule: TuningRule::NoOvershoot,
+            speed_loop: None,
         }
     }
 }
@@ -120,11 +123,14 @@ pub fn run_lap(
         surface,
     };
     let v_set = kph_to_mps(target_kph);
-    let ug = relay_speed_loop(vehicle, level, v_set, opts.dt_s)?.ok_or_else(|| {
-        ManeuverError::Infeasible(format!(
-            "the speed loop would not oscillate under relay feedback at {target_kph} km/h"
-        ))
-    })?;
+    let ug = match opts.speed_loop {
+        Some(ug) => ug,
+        None => relay_speed_loop(vehicle, level, v_set, opts.dt_s)?.ok_or_else(|| {
+            ManeuverError::Infeasible(format!(
+                "the speed loop would not oscillate under relay feedback at {target_kph} km/h"
+            ))
+        })?,
+    };
     let mut driver =
         PathFollower::new(follower_params(v_set, opts.tuning_rule.gains(ug.ku, ug.tu)));
     let length = course.length_m();
