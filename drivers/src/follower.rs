@@ -38,10 +38,6 @@ pub struct FollowerParams {
     pub decel_max_mps2: f64,
     /// Planned jerk limit, m/s³.
     pub jerk_max_mps3: f64,
-    /// How far ahead the speed planner looks, m.
-    pub preview_m: f64,
-    /// Sample spacing of the speed preview, m.
-    pub preview_step_m: f64,
     /// Curvature feed-forward preview time, s.
     pub feedforward_time_s: f64,
     /// Cross-track gain `k_e` of the Stanley term, 1/s... (dimensionless with `V`).
@@ -58,6 +54,8 @@ pub struct FollowerParams {
     pub speed_gains: PidGains,
 }
 
+/// Spacing of the allowed-speed profile, m (the course's own sample spacing).
+const PROFILE_SPACING_M: f64 = 1.0;
 /// Below this yoke magnitude the yaw-rate-per-yoke estimate is not updated (too little signal).
 const GAIN_LEARN_MIN_YOKE: f64 = 0.05;
 /// Low-pass factor of the yaw-per-yoke estimate per update.
@@ -75,6 +73,9 @@ pub struct PathFollower {
     yoke: f64,
     hint: Option<f64>,
     telemetry: DriverTelemetry,
+    /// Allowed speed at each metre of the path, built once per path (see `allowed_profile`).
+    profile: Vec<f64>,
+    profile_spacing_m: f64,
 }
 
 impl PathFollower {
@@ -90,29 +91,62 @@ impl PathFollower {
             yoke: 0.0,
             hint: None,
             telemetry: DriverTelemetry::default(),
+            profile: Vec::new(),
+            profile_spacing_m: 1.0,
         }
     }
 
-    /// The allowed speed now from the curvature ahead of `station` (m/s).
-    fn allowed_speed(&self, path: &dyn crate::PathPreview, station: f64) -> f64 {
-        let p = &self.p;
-        let mut v = p.target_speed_mps;
-        let n = (p.preview_m / p.preview_step_m).ceil() as usize;
-        for i in 0..=n {
-            let d = i as f64 * p.preview_step_m;
-            if !path.is_closed() && station + d > path.length_m() {
-                break;
+    /// Builds the allowed-speed profile of `path` once: at every metre the least of the target
+    /// and `sqrt(a_y,max / |kappa|)`, then a backward pass `v_i <= sqrt(v_{i+1}^2 + 2 b ds)` (twice
+    /// round a loop, so the braking before the start line sees the end of the lap). This is the
+    /// preview `min over d of sqrt(v_allow(s + d)^2 + 2 b d)` with an unlimited horizon, evaluated
+    /// once instead of every update.
+    fn build_profile(&mut self, path: &dyn crate::PathPreview) {
+        let p = self.p;
+        let len = path.length_m();
+        let n = (len / PROFILE_SPACING_M).ceil().max(1.0) as usize;
+        let ds = len / n as f64;
+        let mut v: Vec<f64> = (0..=n)
+            .map(|i| {
+                let k = path.point_at(i as f64 * ds).curvature_per_m.abs();
+                if k > 0.0 {
+                    (p.lateral_accel_max_mps2 / k)
+                        .sqrt()
+                        .min(p.target_speed_mps)
+                } else {
+                    p.target_speed_mps
+                }
+            })
+            .collect();
+        let passes = if path.is_closed() { 2 } else { 1 };
+        for _ in 0..passes {
+            if path.is_closed() {
+                v[n] = v[n].min(v[0]);
             }
-            let k = path.point_at(station + d).curvature_per_m.abs();
-            let v_turn = if k > 0.0 {
-                (p.lateral_accel_max_mps2 / k).sqrt()
-            } else {
-                f64::INFINITY
-            };
-            let v_here = v_turn.min(p.target_speed_mps);
-            v = v.min((v_here * v_here + 2.0 * p.decel_max_mps2 * d).sqrt());
+            for i in (0..n).rev() {
+                let carry = (v[i + 1] * v[i + 1] + 2.0 * p.decel_max_mps2 * ds).sqrt();
+                v[i] = v[i].min(carry);
+            }
+            if path.is_closed() {
+                v[n] = v[0];
+            }
         }
-        v
+        self.profile = v;
+        self.profile_spacing_m = ds;
+    }
+
+    /// The allowed speed at `station` (m/s), interpolated in the prebuilt profile.
+    fn allowed_speed(&self, path: &dyn crate::PathPreview, station: f64) -> f64 {
+        let len = path.length_m();
+        let s = if path.is_closed() {
+            station.rem_euclid(len)
+        } else {
+            station.clamp(0.0, len)
+        };
+        let x = s / self.profile_spacing_m;
+        let i = (x.floor() as usize).min(self.profile.len().saturating_sub(2));
+        let f = x - i as f64;
+        self.profile[i] * (1.0 - f) + self.profile[i + 1] * f
     }
 }
 
@@ -133,6 +167,9 @@ impl Driver for PathFollower {
                 steer: 0.0,
             };
         };
+        if self.profile.len() < 2 {
+            self.build_profile(path);
+        }
         let p = self.p;
         let pose = obs.pose;
         let proj = path.project(pose.x_m, pose.y_m, pose.heading_rad, self.hint);

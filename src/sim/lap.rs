@@ -86,8 +86,6 @@ pub fn follower_params(target_mps: f64, speed_gains: PidGains) -> FollowerParams
         accel_max_mps2: 1.0,
         decel_max_mps2: 1.5,
         jerk_max_mps3: 1.0,
-        preview_m: 150.0,
-        preview_step_m: 2.0,
         feedforward_time_s: 0.5,
         cross_track_gain: 1.0,
         softening_speed_mps: 1.0,
@@ -158,9 +156,19 @@ pub fn run_lap(
     // A generous time limit: the measured distance at a quarter of the target speed.
     let timeout = (measure_from + measure_len) / (0.25 * v_set) + 120.0;
     let mut k = 0usize;
+    let mut ground = level;
+    let mut tel = DriverTelemetry::default();
     loop {
         if sim.state.t > timeout {
             break;
+        }
+        if !k.is_multiple_of(driver_every) {
+            // Between driver updates only the plant advances; the runner's bookkeeping (station,
+            // grade, cross-track statistics) runs at the driver rate too.
+            let sig = sim.step(controls, ground)?;
+            hook(&sim, &sig, &tel);
+            k += 1;
+            continue;
         }
         let pose = sim.pose();
         let proj = course.project(pose.x_m, pose.y_m, pose.heading_rad, hint);
@@ -186,16 +194,14 @@ pub fn run_lap(
                 break;
             }
         }
-        let ground = Ground {
+        ground = Ground {
             grade: Grade::from_fraction(proj.point.grade),
             surface,
         };
-        if k.is_multiple_of(driver_every) {
-            let obs = sim.observation(Some(course as &dyn PathPreview));
-            controls = driver.act(&obs, driver_every as f64 * opts.dt_s);
-        }
+        let obs = sim.observation(Some(course as &dyn PathPreview));
+        controls = driver.act(&obs, driver_every as f64 * opts.dt_s);
+        tel = driver.telemetry();
         let sig = sim.step(controls, ground)?;
-        let tel: DriverTelemetry = driver.telemetry();
         hook(&sim, &sig, &tel);
         k += 1;
     }
