@@ -210,7 +210,6 @@ impl Driver for PathFollower {
             _ => self.plan = State::new(0.0, v_allow, 0.0),
         }
         let u = self.speed_pid.update(self.plan.velocity, v, dt);
-        let (throttle, brake) = if u >= 0.0 { (u, 0.0) } else { (0.0, -u) };
         let look = path.point_at(proj.station_m + (v.max(0.0) * p.feedforward_time_s).max(1.0));
         self.telemetry = DriverTelemetry {
             target_speed_mps: self.plan.velocity,
@@ -220,11 +219,7 @@ impl Driver for PathFollower {
             lookahead_y_m: look.y_m,
             station_m: proj.station_m,
         };
-        Controls {
-            throttle,
-            brake,
-            steer: self.yoke,
-        }
+        Controls::from_longitudinal(u, self.yoke)
     }
 
     fn telemetry(&self) -> DriverTelemetry {

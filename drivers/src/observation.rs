@@ -42,6 +42,16 @@ pub struct Controls {
 }
 
 impl Controls {
+    /// Controls from one longitudinal command `u` in [-1, 1] (throttle when positive, brake when
+    /// negative, as a driver moves one foot between the pedals) and a yoke position.
+    pub fn from_longitudinal(u: f64, steer: f64) -> Self {
+        Self {
+            throttle: u.max(0.0),
+            brake: (-u).max(0.0),
+            steer,
+        }
+    }
+
     /// The controls with every value clamped to its physical range, NaN mapped to zero.
     pub fn clamped(self) -> Self {
         fn c(v: f64, lo: f64, hi: f64) -> f64 {

@@ -134,7 +134,6 @@ impl Driver for ScriptedManeuver {
         let p = self.plan;
         let v = obs.speed_mps;
         let u = self.pid.update(p.speed_mps, v, dt);
-        let (throttle, brake) = if u >= 0.0 { (u, 0.0) } else { (0.0, -u) };
         let kappa = if v.abs() > p.speed_tolerance_mps {
             obs.yaw_rate_rps / v
         } else {
@@ -210,11 +209,7 @@ impl Driver for ScriptedManeuver {
             Phase::Done => {}
         }
         self.telemetry.target_speed_mps = p.speed_mps;
-        Controls {
-            throttle,
-            brake,
-            steer: self.yoke,
-        }
+        Controls::from_longitudinal(u, self.yoke)
     }
 
     fn telemetry(&self) -> DriverTelemetry {

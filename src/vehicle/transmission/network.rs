@@ -360,6 +360,20 @@ impl GearNetwork {
         )
     }
 
+    /// The seven torque-port nodes in [`super::range_map::port`] order: input, left and right
+    /// outputs, left pump and motor, right pump and motor.
+    pub fn port_nodes(&self) -> [usize; 7] {
+        [
+            INPUT,
+            self.outputs[0],
+            self.outputs[1],
+            self.hsu[0].pump,
+            self.hsu[0].motor,
+            self.hsu[1].pump,
+            self.hsu[1].motor,
+        ]
+    }
+
     /// Index of the node called `name`.
     pub fn node(&self, name: &str) -> Option<usize> {
         self.nodes.iter().position(|n| n == name)

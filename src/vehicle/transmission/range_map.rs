@@ -151,15 +151,7 @@ impl RangeMap {
                 format!("range `{}`: reaction system is singular", range.name),
             )
         })?;
-        let port_nodes = [
-            INPUT,
-            net.outputs[0],
-            net.outputs[1],
-            net.hsu[0].pump,
-            net.hsu[0].motor,
-            net.hsu[1].pump,
-            net.hsu[1].motor,
-        ];
+        let port_nodes = net.port_nodes();
         let reaction = (0..rows.len())
             .map(|i| {
                 let mut r = [0.0; PORTS];

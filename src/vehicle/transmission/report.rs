@@ -231,16 +231,7 @@ pub fn power_checks(t: &Transmission, w_e: f64) -> (f64, f64) {
 /// `max_i |element torques on node i + external torque on node i|` relative to the largest port
 /// torque: zero when every member is in equilibrium.
 fn equilibrium_residual(t: &Transmission, node_t: &[f64], ports: &[f64; 7]) -> f64 {
-    let net = &t.network;
-    let port_nodes = [
-        net.node(&net.nodes[0]).unwrap_or(0),
-        net.outputs[0],
-        net.outputs[1],
-        net.hsu[0].pump,
-        net.hsu[0].motor,
-        net.hsu[1].pump,
-        net.hsu[1].motor,
-    ];
+    let port_nodes = t.network.port_nodes();
     let mut ext = vec![0.0; node_t.len()];
     for (p, &n) in port_nodes.iter().enumerate() {
         ext[n] += ports[p];
