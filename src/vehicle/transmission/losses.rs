@@ -72,6 +72,40 @@ impl HsuModel {
     }
 }
 
+/// Volumetric, mechanical and overall efficiency of one HSU (pump and motor together) at an
+/// operating point, relative to the hydraulic power `dp * Q` it transmits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HsuEfficiency {
+    /// `1 - leakage power / hydraulic power`.
+    pub volumetric: f64,
+    /// `1 - (pressure friction + drag) / hydraulic power`.
+    pub mechanical: f64,
+    /// `1 - all losses / hydraulic power` (equals `1 - loss_w / (dp Q)`).
+    pub overall: f64,
+}
+
+impl HsuModel {
+    /// Efficiencies at pressure `dp_pa`, pump speed `w_pump` and stroke `e` (motor speed
+    /// `e * w_pump`); `None` when the unit transmits no hydraulic power.
+    pub fn efficiency(&self, dp_pa: f64, w_pump: f64, e: f64) -> Option<HsuEfficiency> {
+        let q = self.displacement_m3_per_rad * (e * w_pump).abs();
+        let p_h = dp_pa.abs() * q;
+        if p_h <= 0.0 {
+            return None;
+        }
+        let lambda = dp_pa * self.displacement_m3_per_rad;
+        let w_m = e * w_pump;
+        let leak = self.leak_m3_per_s_pa * dp_pa * dp_pa;
+        let mech = self.torque_loss_fraction * lambda.abs() * (w_pump.abs() + w_m.abs())
+            + self.drag_nm_per_radps * (w_pump * w_pump + w_m * w_m);
+        Some(HsuEfficiency {
+            volumetric: 1.0 - leak / p_h,
+            mechanical: 1.0 - mech / p_h,
+            overall: 1.0 - (leak + mech) / p_h,
+        })
+    }
+}
+
 /// Where the transmission's loss went, W.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LossBreakdown {
@@ -196,4 +230,49 @@ impl FixedLosses {
 #[inline]
 fn dot3(a: &[f64; 3], u: [f64; 3]) -> f64 {
     a[0] * u[0] + a[1] * u[1] + a[2] * u[2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hsu() -> HsuModel {
+        HsuModel::from_spec(&HsuSpec {
+            name: "H".into(),
+            displacement_cc: 220.0,
+            max_stroke: 1.25,
+            max_pressure_bar: 415.0,
+            rated_pressure_bar: 400.0,
+            rated_speed_rpm: 2600.0,
+            leakage_fraction_at_rated: 0.06,
+            torque_loss_fraction: 0.04,
+            drag_torque_at_rated_nm: 15.0,
+        })
+    }
+
+    #[test]
+    fn hsu_efficiency_falls_at_low_pressure_and_speed_and_matches_the_loss() {
+        let h = hsu();
+        let w = rpm_to_radps(2600.0);
+        let rated = h.efficiency(400e5, w, 1.0).unwrap();
+        // TVE 5.4: 0.80-0.85 near design pressure and speed
+        assert!((0.80..=0.88).contains(&rated.overall), "{rated:?}");
+        assert!(rated.volumetric > 0.9 && rated.mechanical > 0.85);
+        // falls to 0.6-0.7 at low pressure or low speed
+        let low_p = h.efficiency(50e5, w, 1.0).unwrap();
+        let low_w = h.efficiency(400e5, rpm_to_radps(900.0), 0.3).unwrap();
+        assert!(
+            low_p.overall < rated.overall && low_p.overall > 0.5,
+            "{low_p:?}"
+        );
+        assert!(low_w.overall < rated.overall, "{low_w:?}");
+        // the efficiency and the loss power describe the same thing
+        let (dp, e) = (250e5, 0.7);
+        let eff = h.efficiency(dp, w, e).unwrap();
+        let lambda = dp * h.displacement_m3_per_rad;
+        let p_h = dp * h.displacement_m3_per_rad * e * w;
+        let loss = h.loss_w(lambda, w, e * w);
+        assert!(((1.0 - eff.overall) * p_h - loss).abs() < 1e-6 * loss);
+        assert!(h.efficiency(0.0, w, 1.0).is_none());
+    }
 }
