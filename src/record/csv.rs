@@ -209,12 +209,7 @@ impl Recorder for CsvRecorder {
         samples_flushed?;
         events_flushed?;
         let mut summary = std::mem::take(&mut self.summary);
-        summary.bytes = summary
-            .files
-            .iter()
-            .filter_map(|p| std::fs::metadata(p).ok())
-            .map(|m| m.len())
-            .sum();
+        summary.measure_file_sizes();
         Ok(summary)
     }
 }

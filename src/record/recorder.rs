@@ -87,6 +87,18 @@ pub struct RecordSummary {
     pub bytes: u64,
 }
 
+impl RecordSummary {
+    /// Sets `bytes` to the total size of `files` as they are on disk now.
+    pub fn measure_file_sizes(&mut self) {
+        self.bytes = self
+            .files
+            .iter()
+            .filter_map(|p| std::fs::metadata(p).ok())
+            .map(|m| m.len())
+            .sum();
+    }
+}
+
 /// A sink for the signals of one run. Object safe, so a runner holds a `Box<dyn Recorder>`.
 pub trait Recorder: Send {
     /// Starts the recording: validates the signal set and writes the static parts (names,

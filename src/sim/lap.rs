@@ -6,11 +6,11 @@ use drivers::{
 use serde::Serialize;
 
 use super::audit::EnergyAudit;
-use super::maneuver::{ManeuverError, StepHook, DRIVER_PERIOD_S};
+use super::maneuver::{driver_steps, ManeuverError, StepHook};
 use super::plant::Ground;
 use super::run::Simulation;
 use super::state::idx;
-use super::tune::{relay_speed_loop, UltimateGain};
+use super::tune::{speed_loop_gains, UltimateGain};
 use crate::course::Course;
 use crate::units::{kph_to_mps, mps_to_kph, G};
 use crate::vehicle::model::Vehicle;
@@ -121,14 +121,7 @@ pub fn run_lap(
         surface,
     };
     let v_set = kph_to_mps(target_kph);
-    let ug = match opts.speed_loop {
-        Some(ug) => ug,
-        None => relay_speed_loop(vehicle, level, v_set, opts.dt_s)?.ok_or_else(|| {
-            ManeuverError::Infeasible(format!(
-                "the speed loop would not oscillate under relay feedback at {target_kph} km/h"
-            ))
-        })?,
-    };
+    let ug = speed_loop_gains(vehicle, level, target_kph, opts.dt_s, opts.speed_loop)?;
     let mut driver =
         PathFollower::new(follower_params(v_set, opts.tuning_rule.gains(ug.ku, ug.tu)));
     let length = course.length_m();
@@ -146,7 +139,7 @@ pub fn run_lap(
         y_m: p0.y_m,
         heading_rad: p0.heading_rad,
     });
-    let driver_every = (DRIVER_PERIOD_S / opts.dt_s).round().max(1.0) as usize;
+    let driver_every = driver_steps(opts.dt_s);
     let mut controls = drivers::Controls::default();
     let mut hint = Some(start);
     let mut station = start;

@@ -9,7 +9,7 @@ use super::audit::EnergyAudit;
 use super::plant::{Ground, StepSignals};
 use super::run::{SimError, Simulation};
 use super::state::idx;
-use super::tune::{relay_speed_loop, UltimateGain};
+use super::tune::{speed_loop_gains, UltimateGain};
 use crate::units::{kph_to_mps, mps_to_kph};
 use crate::vehicle::model::Vehicle;
 
@@ -79,6 +79,11 @@ impl Default for ManeuverOptions {
 /// between, so the driver's own discretisation does not change with the step size (a human's
 /// corrections are slower still; the relay tuning runs at the same rate).
 pub const DRIVER_PERIOD_S: f64 = 0.01;
+
+/// Integration steps per driver update at step `dt_s` (the driver period rounded to whole steps).
+pub fn driver_steps(dt_s: f64) -> usize {
+    (DRIVER_PERIOD_S / dt_s).round().max(1.0) as usize
+}
 
 /// Longest steer entry before the set radius counts as unreachable, s (a normal entry takes a
 /// few seconds at the default yoke rate).
@@ -156,15 +161,7 @@ pub fn run_maneuver(
         surface: surf,
     };
     let v_set = kph_to_mps(speed_kph);
-    let ug = match opts.speed_loop {
-        Some(ug) => ug,
-        None => relay_speed_loop(vehicle, ground, v_set, opts.dt_s)?.ok_or_else(|| {
-            ManeuverError::Infeasible(format!(
-                "the speed loop would not oscillate under relay feedback at {speed_kph} km/h: \
-                 the speed is probably above what the vehicle reaches"
-            ))
-        })?,
-    };
+    let ug = speed_loop_gains(vehicle, ground, speed_kph, opts.dt_s, opts.speed_loop)?;
     let gains = opts.tuning_rule.gains(ug.ku, ug.tu);
     let plan = ManeuverPlan {
         speed_mps: v_set,
@@ -194,7 +191,7 @@ pub fn run_maneuver(
     let mut adhesion = 0usize;
     let mut tightest = f64::INFINITY;
     let sample_every = (0.1 / opts.dt_s).round().max(1.0) as usize;
-    let driver_every = (DRIVER_PERIOD_S / opts.dt_s).round().max(1.0) as usize;
+    let driver_every = driver_steps(opts.dt_s);
     let mut controls = drivers::Controls::default();
     let mut k = 0usize;
     loop {

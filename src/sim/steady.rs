@@ -19,6 +19,7 @@ use crate::vehicle::resistance::{Grade, Resistance};
 use crate::vehicle::steering::{SprocketForces, Steering, TurnInput};
 use crate::vehicle::surface::Surface;
 use crate::vehicle::transmission::controller::RangeSlot;
+use crate::vehicle::transmission::ratio_control::RatioController;
 
 /// Throttle scan resolution before bisection.
 const THROTTLE_SCAN: usize = 200;
@@ -108,7 +109,8 @@ pub fn steady_point(
             "speed must be positive and finite, grade finite, radius positive".into(),
         );
     }
-    let eval = |th: f64| candidate(v, speed_mps, grade, radius_m, surface, th);
+    let controller = RatioController::new(&v.transmission.control, &v.schedule);
+    let eval = |th: f64| candidate(v, &controller, speed_mps, grade, radius_m, surface, th);
     // Scan for the first sign change of the residual (lowest throttle that holds the point).
     let mut prev: Option<(f64, Candidate)> = None;
     let mut last_reason = String::from("no throttle holds this point");
@@ -199,6 +201,7 @@ fn kinematics(v: &Vehicle, s: [f64; 2], w: f64) -> Result<Kin, String> {
 
 fn candidate(
     v: &Vehicle,
+    controller: &RatioController,
     speed: f64,
     grade: f64,
     radius: f64,
@@ -218,12 +221,7 @@ fn candidate(
     ];
     // With the ratio at its top the controller cannot hold the schedule: the engine runs at the
     // speed the vehicle imposes (on the governor droop at full throttle, as at top speed).
-    let g_top = v
-        .schedule
-        .forward
-        .last()
-        .map(|rr| rr.g_end())
-        .unwrap_or(f64::INFINITY);
+    let g_top = controller.g_max();
     let w_base = v
         .engine
         .scheduled_speed_radps(th)
@@ -231,10 +229,6 @@ fn candidate(
     // The controller raises the engine target with the steer demand, and the demand (the yoke
     // for the needed differential stroke) falls as the engine speeds up: a fixed point, reached
     // by iteration (yoke ~ 1/w makes the map a contraction).
-    let controller = crate::vehicle::transmission::ratio_control::RatioController::new(
-        &v.transmission.control,
-        &v.schedule,
-    );
     let mut w = w_base;
     let mut kin = kinematics(v, s, w)?;
     for _ in 0..STEER_BOOST_ITERATIONS {

@@ -54,7 +54,7 @@ pub fn relay_speed_loop(
     let mut throttle_avg = 0.0;
     let mut n_avg = 0usize;
     let mut pid = Pid::new(SETTLE_GAINS, 0.0, 1.0);
-    let every = (super::maneuver::DRIVER_PERIOD_S / dt_s).round().max(1.0) as usize;
+    let every = super::maneuver::driver_steps(dt_s);
     let mut k = 0usize;
     let mut c = Controls::default();
     while sim.state.t < SETTLE_S {
@@ -116,4 +116,24 @@ pub fn relay_speed_loop(
         tu,
         bias_throttle: u0,
     }))
+}
+
+/// The speed loop's ultimate gain and period: `given` when the caller has them, otherwise
+/// measured by [`relay_speed_loop`] at `speed_kph`. No oscillation means the speed is out of reach.
+pub fn speed_loop_gains(
+    vehicle: &Vehicle,
+    ground: Ground,
+    speed_kph: f64,
+    dt_s: f64,
+    given: Option<UltimateGain>,
+) -> Result<UltimateGain, super::maneuver::ManeuverError> {
+    if let Some(ug) = given {
+        return Ok(ug);
+    }
+    relay_speed_loop(vehicle, ground, crate::units::kph_to_mps(speed_kph), dt_s)?.ok_or_else(|| {
+        super::maneuver::ManeuverError::Infeasible(format!(
+            "the speed loop would not oscillate under relay feedback at {speed_kph} km/h: \
+             the speed is probably above what the vehicle reaches"
+        ))
+    })
 }

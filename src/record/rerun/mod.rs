@@ -286,12 +286,7 @@ impl RerunRecorder {
             return Err(e);
         }
         let mut summary = std::mem::take(&mut self.summary);
-        summary.bytes = summary
-            .files
-            .iter()
-            .filter_map(|p| std::fs::metadata(p).ok())
-            .map(|m| m.len())
-            .sum();
+        summary.measure_file_sizes();
         Ok(summary)
     }
 }
