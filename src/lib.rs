@@ -12,7 +12,9 @@
 //! | [`course`] | centreline import (CSV, GPX, segment TOML), 1 m resampling, curvature, grade, projection |
 //! | [`sim`] | simulation state, the Adams-Bashforth integrator, one step, lap and maneuver runners |
 //! | [`quasi`] | the source paper's quasi-dynamic method and its tables |
+//! | [`parallel`] | deterministic parallel map over indices (crossbeam scoped threads) |
 //! | [`record`] | recorders: the Rerun writer thread, CSV, null; the signal list |
+//! | [`calib`] | `tracksim calibrate`: the fit of the unknown course and vehicle parameters against Table 1 |
 //! | [`cli`] | clap commands, table and JSON output |
 //! | [`validate`] | spec validation helpers and the error that names file, key and allowed range |
 //!
@@ -20,8 +22,10 @@
 //! (`speed_kph`, `grade_pct`). Conversions live in [`units`].
 #![warn(missing_docs)]
 
+pub mod calib;
 pub mod cli;
 pub mod course;
+pub mod parallel;
 pub mod quasi;
 pub mod record;
 pub mod sim;

@@ -3,9 +3,12 @@
 //! Every command prints a table for people and, with `--json`, one JSON object for scripts.
 //! Errors go to stderr with the file, key or line they concern and exit with status 1.
 
+mod calibrate;
+mod course_arg;
 mod lap;
 mod maneuver;
 mod performance;
+mod quasi;
 pub mod record_run;
 mod transmission;
 
@@ -54,6 +57,18 @@ pub enum Command {
     /// centreline at a target speed (km/h). Reports completion, lap time (s), average speed
     /// (km/h), fuel (L, L/100 km) and cross-track error (m).
     Lap(lap::LapArgs),
+    /// The source paper's quasi-dynamic method on a course (default Munson, clockwise): steady
+    /// fuel-rate tables over speed x grade x turn radius, speed on grade, speed in turn and
+    /// full-throttle recovery give the speed at each metre; prints Table 1's layout (average
+    /// speed km/h and fuel L/100 km without and with steering, steering delta %) beside the
+    /// paper's values.
+    Quasi(quasi::QuasiArgs),
+    /// Fits the four unknown parameters against the paper's Table 1 (course grade and radius
+    /// scales against the two average-speed columns; accessory load, W, and running-gear
+    /// rolling resistance, %, against the W/O-steer fuel column) and writes the calibrated
+    /// vehicle and course files and fit-report.md to --out. The with-steer fuel and the
+    /// steering delta are predictions; the report gives their errors.
+    Calibrate(calibrate::CalibrateArgs),
 }
 
 /// Parses the command line, runs the command and maps errors to exit status 1.
@@ -76,6 +91,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Maneuver(args)) => maneuver::run(&vehicle, &args),
         Some(Command::Steady(args)) => performance::run_steady(&vehicle, &args),
         Some(Command::Lap(args)) => lap::run(&vehicle, &args),
+        Some(Command::Calibrate(args)) => calibrate::run(&vehicle, &args),
+        Some(Command::Quasi(args)) => quasi::run(&vehicle, &args),
         Some(Command::Performance(args)) => performance::run_performance(&vehicle, &args),
         None => {
             // The main job (dynamic-versus-quasi comparison) arrives with the quasi-dynamic

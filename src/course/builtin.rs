@@ -33,3 +33,9 @@ pub(crate) const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../courses/double-lane-change.toml"),
     ),
 ];
+
+/// The embedded Munson stand-in's file name and text (the calibration's default input).
+pub const MUNSON: (&str, &str) = (
+    "courses/munson.toml",
+    include_str!("../../courses/munson.toml"),
+);

@@ -411,8 +411,9 @@ pub(crate) struct Designed {
 
 /// Parses, validates and builds the segment spec in `text` (from `file`).
 pub(crate) fn build(file: &str, text: &str) -> Result<Designed, CourseError> {
-    let spec: SpecFile = parse_toml(file, text)?;
+    let mut spec: SpecFile = parse_toml(file, text)?;
     let c = Checker::new(file);
+    spec.apply_calibration(&c)?;
     for (k, v) in [
         ("start.x_m", spec.start.x_m),
         ("start.y_m", spec.start.y_m),

@@ -59,6 +59,71 @@ pub(crate) struct SpecFile {
     pub closure: Option<ClosureSpec>,
     pub segment: Vec<SegmentSpec>,
     pub elevation: Option<ElevationSpec>,
+    pub calibration: Option<CalibrationSpec>,
+}
+
+/// `[calibration]`: scale factors fitted by `tracksim calibrate` (src/calib), applied to the
+/// designed values at load so the design keeps its own provenance.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct CalibrationSpec {
+    /// Multiplies every turn and arc radius (the straights re-solve for closure and length).
+    #[serde(default = "one")]
+    pub radius_scale: f64,
+    /// Multiplies every elevation amplitude, hill height, profile elevation and segment grade.
+    #[serde(default = "one")]
+    pub grade_scale: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// Largest calibration scale accepted (a factor of ten is a different course, not a fit).
+pub const MAX_CALIBRATION_SCALE: f64 = 10.0;
+
+impl SpecFile {
+    /// Applies `[calibration]` to the designed radii and elevations (checked first).
+    pub fn apply_calibration(&mut self, c: &Checker) -> Result<(), SpecError> {
+        let Some(cal) = self.calibration else {
+            return Ok(());
+        };
+        let cc = c.sub("calibration");
+        for (key, v) in [
+            ("radius_scale", cal.radius_scale),
+            ("grade_scale", cal.grade_scale),
+        ] {
+            if !(v.is_finite() && v > 0.0 && v <= MAX_CALIBRATION_SCALE) {
+                return Err(cc.error(
+                    key,
+                    format!("must be a scale in (0, {MAX_CALIBRATION_SCALE}], found {v}"),
+                ));
+            }
+        }
+        for seg in &mut self.segment {
+            if let Some(r) = seg.radius_m.as_mut() {
+                *r *= cal.radius_scale;
+            }
+            if let Some(g) = seg.grade_pct.as_mut() {
+                *g *= cal.grade_scale;
+            }
+        }
+        if let Some(e) = self.elevation.as_mut() {
+            for h in &mut e.harmonics {
+                h.amplitude_m *= cal.grade_scale;
+            }
+            for h in &mut e.hills {
+                h.height_m *= cal.grade_scale;
+            }
+            if let Some(p) = e.profile.as_mut() {
+                let z0 = p.first().map(|q| q[1]).unwrap_or(0.0);
+                for q in p.iter_mut() {
+                    q[1] = z0 + (q[1] - z0) * cal.grade_scale;
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Start pose.

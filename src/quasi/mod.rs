@@ -1,1 +1,66 @@
-//! quasi (being built; see the issue tracker)
+//! The source paper's quasi-dynamic method: steady-state tables, full-throttle recovery, and the
+//! per-metre course calculation that gave its Table 1.
+//!
+//! | file | what it holds |
+//! |---|---|
+//! | `axis.rs` | uniform table axes and multilinear interpolation |
+//! | `tables.rs` | fuel rate over speed x grade x curvature, speed on grade, speed in turn |
+//! | `recovery.rs` | full-throttle acceleration and fuel rate versus speed on each grade |
+//! | `lap.rs` | the course speed at each metre, time and fuel, with and without steering |
+//! | `table1.rs` | Table 1's layout: both laps per target and the steering delta |
+//! | `paper.rs` | the paper's Table 1 numbers (data/paper-table1.toml) |
+
+pub mod axis;
+pub mod lap;
+pub mod paper;
+pub mod recovery;
+pub mod table1;
+pub mod tables;
+
+pub use lap::{Limit, ProfilePoint, QuasiError, QuasiLap, QuasiModel, Start};
+pub use recovery::Recovery;
+pub use table1::{quasi_table, QuasiRow, QuasiTable};
+pub use tables::{SteadyTables, TableAxes, TableResolution};
+
+use crate::course::Course;
+use crate::sim::run::SimError;
+use crate::vehicle::model::Vehicle;
+use crate::vehicle::surface::Surface;
+
+/// Margin on the highest target of the table axes, m/s (so interpolation never clamps at it).
+const SPEED_AXIS_MARGIN_MPS: f64 = 1.0;
+
+impl<'v> QuasiModel<'v> {
+    /// Builds the tables for `course` (its grade and curvature extents) up to `v_max_mps` on
+    /// `surface`, on `threads` threads.
+    pub fn build(
+        vehicle: &'v Vehicle,
+        surface: &Surface,
+        course: &Course,
+        v_max_mps: f64,
+        res: &TableResolution,
+        threads: usize,
+    ) -> Result<Self, SimError> {
+        let g = course.grade();
+        let g_min = g.iter().copied().fold(0.0, f64::min);
+        let g_max = g.iter().copied().fold(0.0, f64::max);
+        let k_max = course
+            .curvature_per_m()
+            .iter()
+            .fold(0.0_f64, |m, k| m.max(k.abs()));
+        let axes = TableAxes::covering(v_max_mps + SPEED_AXIS_MARGIN_MPS, g_min, g_max, k_max, res);
+        let tables = SteadyTables::build(vehicle, surface, axes, threads);
+        let recovery = Recovery::build(
+            vehicle,
+            surface,
+            axes.grade,
+            v_max_mps + SPEED_AXIS_MARGIN_MPS,
+            threads,
+        )?;
+        Ok(Self {
+            vehicle,
+            tables,
+            recovery,
+        })
+    }
+}

@@ -99,6 +99,24 @@ pub fn steady_point(
     radius_m: f64,
     surface: &Surface,
 ) -> SteadyPoint {
+    steady_point_scan(v, speed_mps, grade, radius_m, surface, THROTTLE_SCAN)
+}
+
+/// Throttle scan of the quasi-dynamic tables: the residual is continuous in the throttle, so a
+/// coarser scan finds the same lowest root unless two roots lie within 1/24 of full throttle
+/// (tested against the fine scan in `tests/quasi_tables.rs`); 5x fewer evaluations.
+pub const QUASI_THROTTLE_SCAN: usize = 24;
+
+/// [`steady_point`] with a throttle scan of `scan` intervals (at least 1) before the bisection.
+pub fn steady_point_scan(
+    v: &Vehicle,
+    speed_mps: f64,
+    grade: f64,
+    radius_m: f64,
+    surface: &Surface,
+    scan: usize,
+) -> SteadyPoint {
+    let scan = scan.max(1);
     let (kph, gpct) = (mps_to_kph(speed_mps), grade * 100.0);
     let valid = speed_mps.is_finite() && speed_mps > 0.0 && grade.is_finite() && radius_m > 0.0;
     if !valid {
@@ -114,8 +132,8 @@ pub fn steady_point(
     // Scan for the first sign change of the residual (lowest throttle that holds the point).
     let mut prev: Option<(f64, Candidate)> = None;
     let mut last_reason = String::from("no throttle holds this point");
-    for i in 0..=THROTTLE_SCAN {
-        let th = i as f64 / THROTTLE_SCAN as f64;
+    for i in 0..=scan {
+        let th = i as f64 / scan as f64;
         match eval(th) {
             Err(reason) => {
                 last_reason = reason;

@@ -1,0 +1,181 @@
+//! The calibrated parameters: where each lives in its file, and how a value is written there
+//! with its "calibrated: against what" comment (toml_edit keeps every other line as it was).
+
+use serde::Serialize;
+use toml_edit::{value, DocumentMut, Item, Table};
+
+/// Which file a parameter lives in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FileKind {
+    /// The vehicle file.
+    Vehicle,
+    /// The course file.
+    Course,
+}
+
+/// One calibrated parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Param {
+    /// Short name used in reports.
+    pub name: &'static str,
+    /// File it lives in.
+    pub file: FileKind,
+    /// Dotted key path in that file.
+    pub key: &'static str,
+    /// Lower and upper bound of the search (physically plausible band).
+    pub bounds: [f64; 2],
+    /// What it is fitted against (written next to the value).
+    pub against: &'static str,
+}
+
+/// The four parameters, the fewest that the three groups of published figures need (the
+/// issue's calibration plan): the course's grades and turn radii against Table 1's two
+/// average-speed columns, and the accessory load and running-gear losses against the
+/// without-steering fuel column. Everything else in Table 1 is a prediction.
+pub const GRADE_SCALE: Param = Param {
+    name: "grade_scale",
+    file: FileKind::Course,
+    key: "calibration.grade_scale",
+    bounds: [0.25, 8.0],
+    against: "Table 1 W/O-steer average speeds, 15-50 km/h (the standing-start quasi lap)",
+};
+/// Turn radius scale of the course.
+pub const RADIUS_SCALE: Param = Param {
+    name: "radius_scale",
+    file: FileKind::Course,
+    key: "calibration.radius_scale",
+    bounds: [0.3, 3.0],
+    against: "Table 1 with-steer average speeds, 15-50 km/h (only 45-50 km/h are turn-limited)",
+};
+/// Constant accessory load, W.
+pub const ACCESSORY_W: Param = Param {
+    name: "accessory_power_w",
+    file: FileKind::Vehicle,
+    key: "engine.accessories.constant_power_w",
+    bounds: [0.0, 60_000.0],
+    against: "Table 1 W/O-steer fuel, 15-50 km/h, jointly with resistance.c_rr0_pct",
+};
+/// Speed-independent rolling (running-gear) resistance, %.
+pub const CRR0_PCT: Param = Param {
+    name: "c_rr0_pct",
+    file: FileKind::Vehicle,
+    key: "resistance.c_rr0_pct",
+    bounds: [1.0, 8.0],
+    against: "Table 1 W/O-steer fuel, 15-50 km/h, jointly with engine.accessories.constant_power_w",
+};
+
+/// All calibrated parameters in fit order.
+pub const PARAMS: [Param; 4] = [GRADE_SCALE, RADIUS_SCALE, ACCESSORY_W, CRR0_PCT];
+
+/// Errors of reading or writing a parameter.
+#[derive(Debug, thiserror::Error)]
+pub enum ParamError {
+    /// The file is not TOML.
+    #[error("{file}: not valid TOML: {msg}")]
+    Parse {
+        /// File name.
+        file: String,
+        /// Parser message.
+        msg: String,
+    },
+    /// The key is missing or not a number.
+    #[error("{file}: key `{key}` must be a number")]
+    NotANumber {
+        /// File name.
+        file: String,
+        /// Key path.
+        key: String,
+    },
+}
+
+/// A TOML document being edited.
+pub struct Doc {
+    file: String,
+    doc: DocumentMut,
+}
+
+impl Doc {
+    /// Parses `text` of `file`.
+    pub fn parse(file: &str, text: &str) -> Result<Self, ParamError> {
+        let doc = text.parse::<DocumentMut>().map_err(|e| ParamError::Parse {
+            file: file.to_string(),
+            msg: e.to_string(),
+        })?;
+        Ok(Self {
+            file: file.to_string(),
+            doc,
+        })
+    }
+
+    /// The value at dotted `key`, or `default` when the key (or its table) is absent.
+    pub fn get(&self, key: &str, default: f64) -> Result<f64, ParamError> {
+        let mut item: &Item = self.doc.as_item();
+        for part in key.split('.') {
+            match item.get(part) {
+                Some(i) => item = i,
+                None => return Ok(default),
+            }
+        }
+        item.as_float()
+            .or_else(|| item.as_integer().map(|i| i as f64))
+            .ok_or_else(|| ParamError::NotANumber {
+                file: self.file.clone(),
+                key: key.to_string(),
+            })
+    }
+
+    /// Sets dotted `key` to `x`, with `comment` after it (tables are created as needed).
+    pub fn set(&mut self, key: &str, x: f64, comment: Option<&str>) {
+        let parts: Vec<&str> = key.split('.').collect();
+        let mut table: &mut Table = self.doc.as_table_mut();
+        for part in &parts[..parts.len() - 1] {
+            if !table.contains_key(part) {
+                let mut t = Table::new();
+                t.set_implicit(false);
+                table.insert(part, Item::Table(t));
+            }
+            table = table[part].as_table_mut().expect("a table on the key path");
+        }
+        let last = parts[parts.len() - 1];
+        table[last] = value(x);
+        if let Some(c) = comment {
+            if let Some(v) = table[last].as_value_mut() {
+                v.decor_mut().set_suffix(format!("   # {c}"));
+            }
+        }
+    }
+
+    /// The edited text.
+    pub fn text(&self) -> String {
+        self.doc.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn set_keeps_other_lines_and_comments_and_reads_back() {
+        let text = "# head\n[a]\nx = 1.0   # keep me\ny = 2\n";
+        let mut d = Doc::parse("t.toml", text).unwrap();
+        assert_eq!(d.get("a.y", 0.0).unwrap(), 2.0);
+        assert_eq!(d.get("b.z", 7.0).unwrap(), 7.0);
+        d.set("a.y", 3.5, Some("calibrated: test"));
+        d.set("b.z", 0.25, Some("calibrated: new table"));
+        let out = d.text();
+        assert!(out.contains("x = 1.0   # keep me"), "{out}");
+        assert!(out.contains("y = 3.5   # calibrated: test"), "{out}");
+        assert!(out.contains("[b]"), "{out}");
+        let back = Doc::parse("t.toml", &out).unwrap();
+        assert_eq!(back.get("b.z", 0.0).unwrap(), 0.25);
+    }
+
+    #[test]
+    fn a_non_number_is_named() {
+        let d = Doc::parse("v.toml", "[a]\nx = \"no\"\n").unwrap();
+        let e = d.get("a.x", 0.0).unwrap_err().to_string();
+        assert!(e.contains("v.toml") && e.contains("a.x"), "{e}");
+    }
+}

@@ -1,0 +1,225 @@
+//! `tracksim calibrate`: reruns the fit of the four calibrated parameters against Table 1 and
+//! writes the calibrated vehicle and course files with a fit report.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use super::{print_json, VehicleSource};
+use crate::calib::params::{FileKind, Param, PARAMS};
+use crate::calib::{fit, summary, ErrorSummary, FitResult, Inputs, Model};
+use crate::course::builtin::MUNSON;
+use crate::quasi::paper::table1;
+use crate::sim::performance::max_speed_kph;
+use crate::vehicle::model::Vehicle;
+
+/// Options of `tracksim calibrate`.
+#[derive(Debug, Clone, Args)]
+pub struct CalibrateArgs {
+    /// Course file to calibrate (segment TOML). Default: the embedded Munson stand-in.
+    #[arg(long, value_name = "FILE")]
+    pub course_file: Option<PathBuf>,
+    /// Directory for the calibrated vehicle file, course file and fit report (fit-report.md).
+    #[arg(long, default_value = "calibration", value_name = "DIR")]
+    pub out: PathBuf,
+    /// Also overwrite the input files (vehicles/bradley-m2a2.toml and courses/munson.toml in a
+    /// checkout when the embedded defaults are used) with the calibrated values.
+    #[arg(long)]
+    pub in_place: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Print one JSON object instead of the report.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What `tracksim calibrate --json` prints.
+#[derive(Debug, serde::Serialize)]
+struct CalibrationReport {
+    parameters: Vec<ParamReport>,
+    errors: ErrorSummary,
+    top_speed_kph: f64,
+    evaluations: usize,
+    wall_time_s: f64,
+    rows: Vec<crate::quasi::QuasiRow>,
+    written: Vec<String>,
+}
+
+#[derive(Debug, serde::Serialize)]
+struct ParamReport {
+    #[serde(flatten)]
+    param: Param,
+    initial: f64,
+    fitted: f64,
+}
+
+fn comment(p: &Param) -> String {
+    format!("calibrated: against {} (tracksim calibrate)", p.against)
+}
+
+fn write(path: &Path, text: &str) -> anyhow::Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow::anyhow!("{}: cannot create directory: {e}", dir.display()))?;
+    }
+    // write beside and rename, so a failed write never leaves half a file
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text)
+        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path)
+        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))?;
+    Ok(())
+}
+
+/// Runs the command.
+pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> {
+    let wall = std::time::Instant::now();
+    let course = match &args.course_file {
+        Some(p) => (
+            p.display().to_string(),
+            std::fs::read_to_string(p)
+                .map_err(|e| anyhow::anyhow!("{}: cannot read course file: {e}", p.display()))?,
+        ),
+        None => (MUNSON.0.to_string(), MUNSON.1.to_string()),
+    };
+    let inputs = Inputs {
+        vehicle: (vehicle.name.clone(), vehicle.text.clone()),
+        course,
+    };
+    let paper = table1();
+    let threads = args
+        .threads
+        .unwrap_or_else(crate::parallel::default_threads);
+    let mut model = Model::new(&inputs, &paper, threads);
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.set_message(
+        "fitting grade and radius scales, accessory load and running-gear loss against Table 1",
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let result = fit(&mut model);
+    bar.finish_and_clear();
+    let result: FitResult = result?;
+    let (vt, ct) = model.texts(&result.fitted, Some(&comment))?;
+    let v = Vehicle::load(&inputs.vehicle.0, &vt)?;
+    let paved = v.surface("dry_paved")?;
+    let top = max_speed_kph(&v, 0.0, &paved);
+    let errors = summary(&result.evaluation.rows, &paper);
+    let vname = Path::new(&inputs.vehicle.0)
+        .file_name()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "vehicle.toml".into());
+    let cname = Path::new(&inputs.course.0)
+        .file_name()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "course.toml".into());
+    let vname = vname
+        .trim_start_matches("<embedded ")
+        .trim_end_matches('>')
+        .to_string();
+    let cname = cname
+        .trim_start_matches("<embedded ")
+        .trim_end_matches('>')
+        .to_string();
+    let mut written = Vec::new();
+    for (name, text) in [(&vname, &vt), (&cname, &ct)] {
+        let p = args.out.join(name);
+        write(&p, text)?;
+        written.push(p.display().to_string());
+    }
+    let parameters: Vec<ParamReport> = PARAMS
+        .iter()
+        .enumerate()
+        .map(|(i, p)| ParamReport {
+            param: *p,
+            initial: result.initial[i],
+            fitted: result.fitted[i],
+        })
+        .collect();
+    let rep = CalibrationReport {
+        parameters,
+        errors,
+        top_speed_kph: top,
+        evaluations: result.evaluations,
+        wall_time_s: wall.elapsed().as_secs_f64(),
+        rows: result.evaluation.rows.clone(),
+        written: written.clone(),
+    };
+    let md = markdown(&rep);
+    let rp = args.out.join("fit-report.md");
+    write(&rp, &md)?;
+    if args.in_place {
+        let vpath = if vehicle.name.starts_with('<') {
+            PathBuf::from("vehicles/bradley-m2a2.toml")
+        } else {
+            PathBuf::from(&vehicle.name)
+        };
+        let cpath = match &args.course_file {
+            Some(p) => p.clone(),
+            None => PathBuf::from(MUNSON.0),
+        };
+        for (p, text, kind) in [
+            (vpath, &vt, FileKind::Vehicle),
+            (cpath, &ct, FileKind::Course),
+        ] {
+            if !p.exists() {
+                anyhow::bail!("--in-place: {} ({kind:?} file) not found; run from the repository root or pass the file", p.display());
+            }
+            write(&p, text)?;
+        }
+    }
+    if args.json {
+        let mut rep = rep;
+        rep.written.push(rp.display().to_string());
+        return print_json(&rep);
+    }
+    print!("{md}");
+    println!("written: {}, {}", written.join(", "), rp.display());
+    Ok(())
+}
+
+fn markdown(r: &CalibrationReport) -> String {
+    let mut s = String::from("# Calibration against the source paper's Table 1\n\n");
+    s.push_str("| parameter | file | key | initial | fitted | fitted against |\n|---|---|---|---|---|---|\n");
+    for p in &r.parameters {
+        s.push_str(&format!(
+            "| {} | {:?} | `{}` | {:.4} | {:.4} | {} |\n",
+            p.param.name, p.param.file, p.param.key, p.initial, p.fitted, p.param.against
+        ));
+    }
+    s.push_str("\n| target km/h | W/O Vavg (paper) | with Vavg (paper) | W/O L/100 km (paper) | with L/100 km (paper) | Δ % (paper) |\n|---|---|---|---|---|---|\n");
+    for row in &r.rows {
+        let p = row.paper.as_ref();
+        let f = |m: f64, q: Option<f64>| match q {
+            Some(q) => format!("{m:.1} ({q:.1})"),
+            None => format!("{m:.1}"),
+        };
+        s.push_str(&format!(
+            "| {:.0} | {} | {} | {} | {} | {} |\n",
+            row.target_kph,
+            f(
+                row.no_steer.avg_speed_kph,
+                p.map(|p| p.no_steer.avg_speed_kph)
+            ),
+            f(row.steer.avg_speed_kph, p.map(|p| p.steer.avg_speed_kph)),
+            f(
+                row.no_steer.fuel_l_per_100km,
+                p.map(|p| p.no_steer.fuel_l_per_100km)
+            ),
+            f(
+                row.steer.fuel_l_per_100km,
+                p.map(|p| p.steer.fuel_l_per_100km)
+            ),
+            f(row.steer_delta_pct, p.map(|p| p.steer_delta_pct)),
+        ));
+    }
+    let e = &r.errors;
+    s.push_str(&format!(
+        "\nFitted columns: W/O-steer speed max error {:.2} %, with-steer speed {:.2} %, W/O-steer fuel {:.2} % (issue limits 2 %, 2 %, 3 %).\n\
+         Predictions: with-steer fuel max error {:.2} % (limit 5 %), steering delta max error {:.2} points (limit 2).\n\
+         Out-of-sample vehicle check: level top speed on dry paved road {:.1} km/h (FM 3-22.1: 61 km/h, limit ±3).\n\
+         {} model evaluations in {:.1} s.\n",
+        e.no_steer_speed_max_pct, e.steer_speed_max_pct, e.no_steer_fuel_max_pct, e.steer_fuel_max_pct, e.steer_delta_max_points, r.top_speed_kph, r.evaluations, r.wall_time_s
+    ));
+    s
+}

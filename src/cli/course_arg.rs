@@ -1,0 +1,79 @@
+//! The `--course` and `--direction` options shared by the commands that drive a course.
+
+use clap::{Args, ValueEnum};
+
+use crate::course::{Course, Direction};
+
+/// Driving direction round a loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DirectionChoice {
+    /// Clockwise seen from above.
+    Cw,
+    /// Counter-clockwise.
+    Ccw,
+}
+
+/// Which course, which way round.
+#[derive(Debug, Clone, Args)]
+pub struct CourseArgs {
+    /// Course: a built-in name (munson, straight-2km, circle-50m, figure-eight, grade-ramp,
+    /// double-lane-change) or a CSV / GPX / segment-TOML file.
+    #[arg(long, default_value = "munson", value_name = "NAME|PATH")]
+    pub course: String,
+    /// Direction round a loop (default: the course file's own direction; Munson: clockwise, as
+    /// the paper's Table 1).
+    #[arg(long, value_enum)]
+    pub direction: Option<DirectionChoice>,
+}
+
+impl CourseArgs {
+    /// Loads the course and turns it the asked way round.
+    pub fn load(&self) -> anyhow::Result<Course> {
+        let mut course = if Course::builtin_names().contains(&self.course.as_str()) {
+            Course::builtin(&self.course)?
+        } else {
+            Course::load(&self.course)?
+        };
+        if let Some(d) = self.direction {
+            let want = match d {
+                DirectionChoice::Cw => Direction::Cw,
+                DirectionChoice::Ccw => Direction::Ccw,
+            };
+            match course.direction() {
+                Direction::Neither => anyhow::bail!(
+                    "--direction needs a closed loop with net turning; `{}` has none",
+                    self.course
+                ),
+                have if have != want => course = course.reversed(),
+                _ => {}
+            }
+        }
+        Ok(course)
+    }
+}
+
+/// A list of target speeds, km/h.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Speeds(pub Vec<f64>);
+
+/// Parses a comma-separated list of target speeds, km/h (each positive and finite).
+pub fn parse_speeds(s: &str) -> Result<Speeds, String> {
+    let v: Result<Vec<f64>, String> = s
+        .split(',')
+        .map(|x| {
+            let t = x.trim();
+            match t.parse::<f64>() {
+                Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+                _ => Err(format!("`{t}` is not a positive speed in km/h")),
+            }
+        })
+        .collect();
+    let v = v?;
+    if v.is_empty() {
+        return Err("give at least one speed".into());
+    }
+    Ok(Speeds(v))
+}
+
+/// The paper's Table 1 targets, km/h.
+pub const TABLE1_SPEEDS: &str = "15,20,25,30,35,40,45,50";

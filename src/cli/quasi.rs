@@ -1,0 +1,141 @@
+//! `tracksim quasi`: the source paper's quasi-dynamic method in Table 1's layout.
+
+use clap::{Args, ValueEnum};
+use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
+
+use super::course_arg::{parse_speeds, CourseArgs, Speeds, TABLE1_SPEEDS};
+use super::{print_json, VehicleSource};
+use crate::quasi::{quasi_table, QuasiModel, QuasiTable, Start, TableResolution};
+use crate::units::kph_to_mps;
+use crate::vehicle::model::Vehicle;
+
+/// How the quasi lap starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum StartChoice {
+    /// From rest on the start line (default; what Table 1's average speeds imply).
+    Standing,
+    /// At the speed the lap ends with.
+    Flying,
+}
+
+impl From<StartChoice> for Start {
+    fn from(s: StartChoice) -> Self {
+        match s {
+            StartChoice::Standing => Start::Standing,
+            StartChoice::Flying => Start::Flying,
+        }
+    }
+}
+
+/// Options of `tracksim quasi`.
+#[derive(Debug, Clone, Args)]
+pub struct QuasiArgs {
+    /// The course.
+    #[command(flatten)]
+    pub course: CourseArgs,
+    /// Target speeds, km/h, comma-separated.
+    #[arg(long, default_value = TABLE1_SPEEDS, value_parser = parse_speeds, value_name = "KPH,...")]
+    pub speeds: Speeds,
+    /// How each lap starts.
+    #[arg(long, value_enum, default_value_t = StartChoice::Standing)]
+    pub start: StartChoice,
+    /// Worker threads for the tables (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What `tracksim quasi --json` prints: Table 1's rows plus the table build figures.
+#[derive(Debug, serde::Serialize)]
+struct QuasiReport<'a> {
+    #[serde(flatten)]
+    table: &'a QuasiTable,
+    tables: crate::quasi::tables::TableStats,
+    wall_time_s: f64,
+}
+
+/// Runs the command.
+pub fn run(vehicle: &VehicleSource, args: &QuasiArgs) -> anyhow::Result<()> {
+    let wall = std::time::Instant::now();
+    let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
+    let course = args.course.load()?;
+    let speeds: Vec<f64> = args.speeds.0.clone();
+    let v_max = speeds.iter().copied().fold(0.0, f64::max);
+    let surface = v.surface(&v.default_surface)?;
+    let threads = args
+        .threads
+        .unwrap_or_else(crate::parallel::default_threads);
+    let model = QuasiModel::build(
+        &v,
+        &surface,
+        &course,
+        kph_to_mps(v_max),
+        &TableResolution::default(),
+        threads,
+    )?;
+    let table = quasi_table(&model, &course, &speeds, args.start.into())?;
+    let rep = QuasiReport {
+        table: &table,
+        tables: *model.tables.stats(),
+        wall_time_s: wall.elapsed().as_secs_f64(),
+    };
+    if args.json {
+        return print_json(&rep);
+    }
+    print_table(&table);
+    println!(
+        "{} steady points ({} infeasible) in {:.2} s; whole run {:.2} s",
+        rep.tables.entries, rep.tables.infeasible, rep.tables.build_s, rep.wall_time_s
+    );
+    Ok(())
+}
+
+fn print_table(t: &QuasiTable) {
+    println!(
+        "Quasi-dynamic {} ({:?} start); paper = source paper Table 1",
+        t.course, t.start
+    );
+    let mut table = Table::new();
+    table.load_preset(UTF8_FULL_CONDENSED);
+    table.set_header(vec![
+        "Vtarget\nkm/h",
+        "W/O steer\nVavg km/h",
+        "W/O steer\nL/100 km",
+        "With steer\nVavg km/h",
+        "With steer\nL/100 km",
+        "Steer Δ\n%",
+        "paper W/O\nVavg | L/100 km",
+        "paper with\nVavg | L/100 km",
+        "paper Δ\n%",
+    ]);
+    for r in &t.rows {
+        let (pn, ps, pd) = match &r.paper {
+            Some(p) => (
+                format!(
+                    "{:.1} | {:.1}",
+                    p.no_steer.avg_speed_kph, p.no_steer.fuel_l_per_100km
+                ),
+                format!(
+                    "{:.1} | {:.1}",
+                    p.steer.avg_speed_kph, p.steer.fuel_l_per_100km
+                ),
+                format!("{:.1}", p.steer_delta_pct),
+            ),
+            None => ("-".into(), "-".into(), "-".into()),
+        };
+        table.add_row(vec![
+            format!("{:.0}", r.target_kph),
+            format!("{:.1}", r.no_steer.avg_speed_kph),
+            format!("{:.1}", r.no_steer.fuel_l_per_100km),
+            format!("{:.1}", r.steer.avg_speed_kph),
+            format!("{:.1}", r.steer.fuel_l_per_100km),
+            format!("{:.1}", r.steer_delta_pct),
+            pn,
+            ps,
+            pd,
+        ]);
+    }
+    println!("{table}");
+}

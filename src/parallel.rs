@@ -1,0 +1,59 @@
+//! Deterministic parallel map over indices on scoped threads (crossbeam).
+//!
+//! Work item `i` always computes the same value whatever the thread count, and results come back
+//! in index order, so a parallel run is bit-identical to a serial one.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The number of worker threads to use by default: the machine's available parallelism.
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}
+
+/// `(0..n).map(f)` on up to `threads` scoped threads. Items are handed out one at a time from a
+/// shared counter, so uneven items (a slow lap, an expensive table row) balance themselves.
+pub fn map<T: Send>(n: usize, threads: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
+    let threads = threads.clamp(1, n.max(1));
+    if threads == 1 {
+        return (0..n).map(f).collect();
+    }
+    let next = AtomicUsize::new(0);
+    let mut parts: Vec<Vec<(usize, T)>> = crossbeam::thread::scope(|s| {
+        let handles: Vec<_> = (0..threads)
+            .map(|_| {
+                s.spawn(|_| {
+                    let mut out = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, Ordering::Relaxed);
+                        if i >= n {
+                            break out;
+                        }
+                        out.push((i, f(i)));
+                    }
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a parallel worker panicked"))
+            .collect()
+    })
+    .expect("a parallel worker panicked");
+    let mut all: Vec<(usize, T)> = parts.drain(..).flatten().collect();
+    all.sort_by_key(|(i, _)| *i);
+    all.into_iter().map(|(_, t)| t).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn parallel_map_keeps_order_and_values() {
+        let serial = super::map(100, 1, |i| i * i);
+        let par = super::map(100, 4, |i| i * i);
+        assert_eq!(serial, par);
+        assert_eq!(par[7], 49);
+        assert!(super::map(0, 3, |i| i).is_empty());
+    }
+}

@@ -1,0 +1,131 @@
+//! Uniform table axes and the multilinear interpolation of the quasi-dynamic tables.
+
+/// A uniform axis `lo, lo + h, ..., hi` with `n >= 1` nodes (`n == 1` is a single value).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axis {
+    /// First node.
+    pub lo: f64,
+    /// Last node.
+    pub hi: f64,
+    /// Number of nodes (at least 1).
+    pub n: usize,
+}
+
+impl Axis {
+    /// The axis from `lo` to `hi` with `n` nodes (`n` is raised to 1; `hi` is `lo` when `n == 1`).
+    pub fn new(lo: f64, hi: f64, n: usize) -> Self {
+        let n = n.max(1);
+        Self {
+            lo,
+            hi: if n == 1 { lo } else { hi },
+            n,
+        }
+    }
+
+    /// Node `i`.
+    pub fn node(&self, i: usize) -> f64 {
+        if self.n == 1 {
+            self.lo
+        } else {
+            self.lo + (self.hi - self.lo) * i as f64 / (self.n - 1) as f64
+        }
+    }
+
+    /// All nodes.
+    pub fn nodes(&self) -> Vec<f64> {
+        (0..self.n).map(|i| self.node(i)).collect()
+    }
+
+    /// The cell of `x` and the fraction within it, clamped to the axis: `(i, t)` with
+    /// `x ~ node(i) (1 - t) + node(i + 1) t`. A single-node axis gives `(0, 0)`.
+    pub fn locate(&self, x: f64) -> (usize, f64) {
+        if self.n == 1 || self.hi <= self.lo {
+            return (0, 0.0);
+        }
+        let u = ((x - self.lo) / (self.hi - self.lo)).clamp(0.0, 1.0) * (self.n - 1) as f64;
+        let i = (u.floor() as usize).min(self.n - 2);
+        (i, u - i as f64)
+    }
+
+    /// Linear interpolation of `values` (one per node) at `x`, clamped to the ends.
+    pub fn interpolate(&self, values: &[f64], x: f64) -> f64 {
+        let (i, t) = self.locate(x);
+        if self.n == 1 {
+            values[0]
+        } else {
+            values[i] * (1.0 - t) + values[i + 1] * t
+        }
+    }
+}
+
+/// Trilinear interpolation in a table stored `[a][b][c]` (c fastest) over axes `ax`; `None`
+/// when any of the eight corners is NaN (an infeasible point).
+pub fn trilinear(values: &[f64], ax: [&Axis; 3], x: [f64; 3]) -> Option<f64> {
+    let (ia, ta) = ax[0].locate(x[0]);
+    let (ib, tb) = ax[1].locate(x[1]);
+    let (ic, tc) = ax[2].locate(x[2]);
+    let (nb, nc) = (ax[1].n, ax[2].n);
+    let mut sum = 0.0;
+    for (da, wa) in corner(ia, ta, ax[0].n) {
+        for (db, wb) in corner(ib, tb, nb) {
+            for (dc, wc) in corner(ic, tc, nc) {
+                let w = wa * wb * wc;
+                let v = values[(da * nb + db) * nc + dc];
+                if v.is_nan() {
+                    return None;
+                }
+                if w != 0.0 {
+                    sum += w * v;
+                }
+            }
+        }
+    }
+    Some(sum)
+}
+
+/// The two nodes of a cell and their weights (one node on a single-node axis, weight 1 and 0).
+fn corner(i: usize, t: f64, n: usize) -> [(usize, f64); 2] {
+    if n == 1 {
+        [(0, 1.0), (0, 0.0)]
+    } else {
+        [(i, 1.0 - t), (i + 1, t)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trilinear_is_exact_for_a_trilinear_function() {
+        let ax = [
+            Axis::new(0.0, 10.0, 6),
+            Axis::new(-0.1, 0.1, 5),
+            Axis::new(0.0, 0.05, 4),
+        ];
+        let f = |a: f64, b: f64, c: f64| 1.0 + 2.0 * a - 3.0 * b + 4.0 * c + 0.5 * a * b * c;
+        let mut v = Vec::new();
+        for a in ax[0].nodes() {
+            for b in ax[1].nodes() {
+                for c in ax[2].nodes() {
+                    v.push(f(a, b, c));
+                }
+            }
+        }
+        for &(a, b, c) in &[(3.3, 0.02, 0.011), (0.0, -0.1, 0.0), (10.0, 0.1, 0.05)] {
+            let got = trilinear(&v, [&ax[0], &ax[1], &ax[2]], [a, b, c]).unwrap();
+            assert!((got - f(a, b, c)).abs() < 1e-12, "{got} vs {}", f(a, b, c));
+        }
+    }
+
+    #[test]
+    fn a_nan_corner_gives_none_and_clamping_holds_the_ends() {
+        let ax = Axis::new(0.0, 1.0, 2);
+        let one = Axis::new(0.0, 0.0, 1);
+        let v = [1.0, f64::NAN];
+        assert!(trilinear(&v, [&ax, &one, &one], [0.5, 0.0, 0.0]).is_none());
+        assert_eq!(ax.interpolate(&[2.0, 4.0], -5.0), 2.0);
+        assert_eq!(ax.interpolate(&[2.0, 4.0], 5.0), 4.0);
+        assert_eq!(ax.interpolate(&[2.0, 4.0], 0.25), 2.5);
+    }
+}

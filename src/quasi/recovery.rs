@@ -1,0 +1,167 @@
+//! Speed-recovery capability: full-throttle acceleration from rest on each grade, as speed and
+//! fuel rate versus time, turned into acceleration and fuel rate versus speed.
+//!
+//! The source paper determined "speed recovery capability ... from the full throttle acceleration
+//! speed and distance vs. time profiles, corrected for gradient". Here the gradient correction is
+//! not a formula applied to a level run: the dynamic model itself is run at full throttle from
+//! rest on every grade node (engine, ratio controller, range shifts and all), so the rotating
+//! inertias, the shift transients and the engine's torque curve enter exactly as in a lap. The
+//! run gives `a(v) = dv/dt` and the fuel rate `m_f(v)` where the speed first passes each speed
+//! node; between grade nodes both are interpolated linearly (grade force is linear in the grade).
+
+use drivers::Controls;
+
+use super::axis::Axis;
+use crate::sim::plant::Ground;
+use crate::sim::run::{SimError, Simulation};
+use crate::vehicle::model::Vehicle;
+use crate::vehicle::resistance::Grade;
+use crate::vehicle::surface::Surface;
+
+/// Longest full-throttle run, s (the vehicle is within 0.1 % of its top speed long before).
+const RUN_TIMEOUT_S: f64 = 150.0;
+/// The run stops once the acceleration stays below this, m/s² (the terminal speed is reached).
+const TERMINAL_ACCEL_MPS2: f64 = 1e-3;
+/// Time the acceleration must stay below the terminal value, s.
+const TERMINAL_HOLD_S: f64 = 2.0;
+/// Integration step of the runs, s (the step of the dynamic laps).
+const RUN_DT_S: f64 = 2e-3;
+/// Speed-node spacing of the recovery table, m/s.
+const SPEED_STEP_MPS: f64 = 0.25;
+
+/// Full-throttle acceleration and fuel rate over speed x grade.
+#[derive(Debug, Clone)]
+pub struct Recovery {
+    grades: Axis,
+    speeds: Axis,
+    /// Acceleration, m/s², `[grade][speed]` (0 at and above the terminal speed).
+    accel_mps2: Vec<f64>,
+    /// Fuel rate, L/h, `[grade][speed]`.
+    fuel_lph: Vec<f64>,
+    /// Terminal (highest reached) speed per grade, m/s.
+    terminal_mps: Vec<f64>,
+}
+
+/// One full-throttle run from rest on `grade`: `(speed, accel, fuel L/h)` sampled where the speed
+/// first passes each node of `speeds`, and the terminal speed.
+fn run(
+    v: &Vehicle,
+    surface: &Surface,
+    grade: f64,
+    speeds: &Axis,
+) -> Result<(Vec<f64>, Vec<f64>, f64), SimError> {
+    let ground = Ground {
+        grade: Grade::from_fraction(grade),
+        surface: *surface,
+    };
+    let full = Controls {
+        throttle: 1.0,
+        brake: 0.0,
+        steer: 0.0,
+    };
+    let lph = 3600.0 / v.engine.fuel_density_kg_per_l();
+    let mut accel = vec![0.0; speeds.n];
+    let mut fuel = vec![f64::NAN; speeds.n];
+    let mut sim = Simulation::new(v, RUN_DT_S);
+    let (mut next, mut quiet_s, mut v_max) = (0usize, 0.0, 0.0_f64);
+    let (mut prev_v, mut prev_a, mut prev_f) = (0.0, f64::NAN, f64::NAN);
+    while sim.state.t < RUN_TIMEOUT_S && next < speeds.n {
+        let s = sim.step(full, ground)?;
+        let (vel, a, f) = (s.speed_mps, s.solution.accel_mps2, s.fuel_kgps * lph);
+        v_max = v_max.max(vel);
+        while next < speeds.n && vel >= speeds.node(next) {
+            // linear between the samples either side of the node
+            let node = speeds.node(next);
+            let t = if vel > prev_v && prev_a.is_finite() {
+                (node - prev_v) / (vel - prev_v)
+            } else {
+                1.0
+            };
+            let lerp = |p: f64, q: f64| if p.is_finite() { p + (q - p) * t } else { q };
+            accel[next] = lerp(prev_a, a).max(0.0);
+            fuel[next] = lerp(prev_f, f);
+            next += 1;
+        }
+        (prev_v, prev_a, prev_f) = (vel, a, f);
+        quiet_s = if a.abs() < TERMINAL_ACCEL_MPS2 {
+            quiet_s + RUN_DT_S
+        } else {
+            0.0
+        };
+        if quiet_s > TERMINAL_HOLD_S && sim.state.t > TERMINAL_HOLD_S {
+            break;
+        }
+    }
+    // From rest the first sample is the fuelling dead time (no torque yet): use the next node's
+    // acceleration at v = 0, or a standing lap would never leave the line.
+    if speeds.n > 1 && next > 1 {
+        accel[0] = accel[1];
+        fuel[0] = fuel[1];
+    }
+    // Above the terminal speed there is no acceleration; the fuel rate is the last one.
+    for i in next..speeds.n {
+        accel[i] = 0.0;
+        fuel[i] = prev_f;
+    }
+    Ok((accel, fuel, v_max))
+}
+
+impl Recovery {
+    /// Runs full throttle from rest on every node of `grades` (in parallel on `threads`), with
+    /// speed nodes every 0.25 m/s up to `v_max_mps`.
+    pub fn build(
+        v: &Vehicle,
+        surface: &Surface,
+        grades: Axis,
+        v_max_mps: f64,
+        threads: usize,
+    ) -> Result<Self, SimError> {
+        let n = ((v_max_mps / SPEED_STEP_MPS).ceil() as usize + 1).max(2);
+        let speeds = Axis::new(0.0, (n - 1) as f64 * SPEED_STEP_MPS, n);
+        let runs = crate::parallel::map(grades.n, threads, |i| {
+            run(v, surface, grades.node(i), &speeds)
+        });
+        let (mut accel, mut fuel, mut terminal) = (Vec::new(), Vec::new(), Vec::new());
+        for r in runs {
+            let (a, f, t) = r?;
+            accel.extend(a);
+            fuel.extend(f);
+            terminal.push(t);
+        }
+        Ok(Self {
+            grades,
+            speeds,
+            accel_mps2: accel,
+            fuel_lph: fuel,
+            terminal_mps: terminal,
+        })
+    }
+
+    fn bilinear(&self, table: &[f64], speed: f64, grade: f64) -> f64 {
+        let (ig, tg) = self.grades.locate(grade);
+        let row = |i: usize| {
+            self.speeds
+                .interpolate(&table[i * self.speeds.n..(i + 1) * self.speeds.n], speed)
+        };
+        if self.grades.n == 1 {
+            row(0)
+        } else {
+            row(ig) * (1.0 - tg) + row(ig + 1) * tg
+        }
+    }
+
+    /// Full-throttle acceleration at `speed` on `grade`, m/s² (never negative).
+    pub fn accel_mps2(&self, speed: f64, grade: f64) -> f64 {
+        self.bilinear(&self.accel_mps2, speed, grade).max(0.0)
+    }
+
+    /// Full-throttle fuel rate at `speed` on `grade`, L/h.
+    pub fn fuel_lph(&self, speed: f64, grade: f64) -> f64 {
+        self.bilinear(&self.fuel_lph, speed, grade)
+    }
+
+    /// Highest speed each grade node's run reached, m/s.
+    pub fn terminal_mps(&self) -> &[f64] {
+        &self.terminal_mps
+    }
+}

@@ -1,0 +1,272 @@
+//! The steady-state tables of the quasi-dynamic method (source paper, Munson paragraphs): fuel
+//! burn rate over speed x grade x turn curvature from straight running to the minimum radius,
+//! the highest steady speed on each grade, and the highest steady speed in each turn.
+//!
+//! Every entry is a [`steady_point`](crate::sim::steady::steady_point_scan): the dynamic model
+//! with all accelerations zero. Curvature is tabulated rather than radius because the fuel rate
+//! is smooth in `kappa = 1/R` down to straight running (`kappa = 0`), where `R` is infinite.
+//! Points the vehicle cannot hold are NaN; the lap calculation never asks for them because its
+//! speed is capped by the speed-on-grade and speed-in-turn tables, and at a cap it falls back
+//! to an exact steady solve (see [`SteadyTables::fuel_lph`]).
+
+use serde::Serialize;
+
+use super::axis::{trilinear, Axis};
+use crate::sim::steady::{steady_point_scan, QUASI_THROTTLE_SCAN};
+use crate::vehicle::model::Vehicle;
+use crate::vehicle::surface::Surface;
+
+/// Bisection steps of the speed limits (2^-24 of the bracket, below 0.01 km/h).
+const SPEED_BISECTION_STEPS: usize = 24;
+/// Highest speed searched for the limits, m/s (above any tracked vehicle's governed speed).
+const SPEED_SEARCH_MAX_MPS: f64 = 25.0;
+/// Lowest speed counted as moving, m/s.
+const SPEED_SEARCH_MIN_MPS: f64 = 0.1;
+/// Relative speed step of the fallback when an exact point sits just beyond a cap.
+const EDGE_BACKOFF: f64 = 0.995;
+/// Fallback attempts (0.995^40 = 0.82: far more than interpolation of the caps can be off).
+const EDGE_BACKOFF_TRIES: usize = 40;
+
+/// The table axes: speed (m/s), grade (rise/run), |curvature| (1/m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TableAxes {
+    /// Speeds, m/s.
+    pub speed_mps: Axis,
+    /// Grades, rise/run.
+    pub grade: Axis,
+    /// Absolute path curvature, 1/m (0 = straight).
+    pub curvature_per_m: Axis,
+}
+
+/// How many nodes the default axes get (a few thousand steady points in all).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TableResolution {
+    /// Speed step, m/s.
+    pub speed_step_mps: f64,
+    /// Grade nodes.
+    pub grades: usize,
+    /// Curvature nodes.
+    pub curvatures: usize,
+}
+
+impl Default for TableResolution {
+    /// 0.5 m/s (1.8 km/h) speed steps, 7 grades, 11 curvatures: interpolation errors below 1 %
+    /// of the fuel rate against exact steady points (tests/quasi_tables.rs).
+    fn default() -> Self {
+        Self {
+            speed_step_mps: 0.5,
+            grades: 7,
+            curvatures: 11,
+        }
+    }
+}
+
+impl TableAxes {
+    /// Axes that cover speeds up to `v_max_mps`, grades `[g_min, g_max]` and curvatures up to
+    /// `k_max` at resolution `res`. The grade axis always includes level road.
+    pub fn covering(
+        v_max_mps: f64,
+        g_min: f64,
+        g_max: f64,
+        k_max: f64,
+        res: &TableResolution,
+    ) -> Self {
+        let (g_lo, g_hi) = (g_min.min(0.0), g_max.max(0.0));
+        let nv = ((v_max_mps / res.speed_step_mps).ceil() as usize).max(1);
+        let grades = if g_hi > g_lo { res.grades.max(2) } else { 1 };
+        let curvatures = if k_max > 0.0 {
+            res.curvatures.max(2)
+        } else {
+            1
+        };
+        Self {
+            speed_mps: Axis::new(res.speed_step_mps, nv as f64 * res.speed_step_mps, nv),
+            grade: Axis::new(g_lo, g_hi, grades),
+            curvature_per_m: Axis::new(0.0, k_max.max(0.0), curvatures),
+        }
+    }
+
+    /// Number of table entries.
+    pub fn len(&self) -> usize {
+        self.speed_mps.n * self.grade.n * self.curvature_per_m.n
+    }
+
+    /// Whether the table is empty (never, with the constructors here).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// Counts of a table build, for reports.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct TableStats {
+    /// Table entries (steady points).
+    pub entries: usize,
+    /// Entries the vehicle cannot hold.
+    pub infeasible: usize,
+    /// Wall time of the build, s.
+    pub build_s: f64,
+}
+
+/// Fuel-rate and speed-limit tables of one vehicle on one surface.
+#[derive(Debug, Clone)]
+pub struct SteadyTables {
+    axes: TableAxes,
+    surface: Surface,
+    /// Fuel rate, L/h, `[speed][grade][curvature]`; NaN where infeasible.
+    fuel_lph: Vec<f64>,
+    /// Highest steady straight speed per grade node, m/s (0 if the grade cannot be climbed).
+    speed_on_grade_mps: Vec<f64>,
+    /// Highest steady level speed per curvature node, m/s.
+    speed_in_turn_mps: Vec<f64>,
+    stats: TableStats,
+}
+
+fn radius(k: f64) -> f64 {
+    if k > 0.0 {
+        1.0 / k
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Highest speed in `(SPEED_SEARCH_MIN_MPS, SPEED_SEARCH_MAX_MPS)` for which `ok` holds
+/// (0 when not even the lowest does), by bisection assuming a single change.
+fn highest_speed(ok: impl Fn(f64) -> bool) -> f64 {
+    if !ok(SPEED_SEARCH_MIN_MPS) {
+        return 0.0;
+    }
+    let (mut a, mut b) = (SPEED_SEARCH_MIN_MPS, SPEED_SEARCH_MAX_MPS);
+    if ok(b) {
+        return b;
+    }
+    for _ in 0..SPEED_BISECTION_STEPS {
+        let m = 0.5 * (a + b);
+        if ok(m) {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    a
+}
+
+impl SteadyTables {
+    /// Fills the tables on `threads` threads (results do not depend on the count).
+    pub fn build(v: &Vehicle, surface: &Surface, axes: TableAxes, threads: usize) -> Self {
+        let t0 = std::time::Instant::now();
+        let steady = |speed: f64, grade: f64, k: f64| {
+            steady_point_scan(v, speed, grade, radius(k), surface, QUASI_THROTTLE_SCAN)
+        };
+        let (ng, nk) = (axes.grade.n, axes.curvature_per_m.n);
+        let fuel_lph = crate::parallel::map(axes.len(), threads, |i| {
+            let (iv, rest) = (i / (ng * nk), i % (ng * nk));
+            let (ig, ik) = (rest / nk, rest % nk);
+            let p = steady(
+                axes.speed_mps.node(iv),
+                axes.grade.node(ig),
+                axes.curvature_per_m.node(ik),
+            );
+            if p.feasible {
+                p.fuel_rate_lph
+            } else {
+                f64::NAN
+            }
+        });
+        let limits = crate::parallel::map(ng + nk, threads, |i| {
+            if i < ng {
+                let g = axes.grade.node(i);
+                highest_speed(|s| steady(s, g, 0.0).feasible)
+            } else {
+                let k = axes.curvature_per_m.node(i - ng);
+                highest_speed(|s| steady(s, 0.0, k).feasible)
+            }
+        });
+        let infeasible = fuel_lph.iter().filter(|x| x.is_nan()).count();
+        Self {
+            axes,
+            surface: *surface,
+            speed_on_grade_mps: limits[..ng].to_vec(),
+            speed_in_turn_mps: limits[ng..].to_vec(),
+            stats: TableStats {
+                entries: fuel_lph.len(),
+                infeasible,
+                build_s: t0.elapsed().as_secs_f64(),
+            },
+            fuel_lph,
+        }
+    }
+
+    /// The axes.
+    pub fn axes(&self) -> &TableAxes {
+        &self.axes
+    }
+
+    /// Build counts and time.
+    pub fn stats(&self) -> &TableStats {
+        &self.stats
+    }
+
+    /// The surface the tables were built on.
+    pub fn surface(&self) -> &Surface {
+        &self.surface
+    }
+
+    /// The raw fuel-rate table, L/h, `[speed][grade][curvature]` (NaN = infeasible).
+    pub fn fuel_table_lph(&self) -> &[f64] {
+        &self.fuel_lph
+    }
+
+    /// Highest steady straight speed on `grade`, m/s (interpolated between grade nodes).
+    pub fn speed_on_grade_mps(&self, grade: f64) -> f64 {
+        self.axes.grade.interpolate(&self.speed_on_grade_mps, grade)
+    }
+
+    /// Highest steady level speed in a turn of curvature `|k|`, m/s (interpolated).
+    pub fn speed_in_turn_mps(&self, k: f64) -> f64 {
+        self.axes
+            .curvature_per_m
+            .interpolate(&self.speed_in_turn_mps, k.abs())
+    }
+
+    /// Highest steady speed per grade node, m/s.
+    pub fn speed_on_grade_nodes_mps(&self) -> &[f64] {
+        &self.speed_on_grade_mps
+    }
+
+    /// Highest steady level speed per curvature node, m/s.
+    pub fn speed_in_turn_nodes_mps(&self) -> &[f64] {
+        &self.speed_in_turn_mps
+    }
+
+    /// Steady fuel rate at `(speed, grade, |k|)`, L/h, and whether it came from the table
+    /// (`true`) or from an exact solve. Near a cap a table corner can be infeasible; then the
+    /// point is solved exactly, backing the speed off by 0.5 % steps if it sits just beyond the
+    /// cap. `None` if no nearby speed can be held.
+    pub fn fuel_lph(&self, v: &Vehicle, speed: f64, grade: f64, k: f64) -> Option<(f64, bool)> {
+        let ax = [
+            &self.axes.speed_mps,
+            &self.axes.grade,
+            &self.axes.curvature_per_m,
+        ];
+        if let Some(f) = trilinear(&self.fuel_lph, ax, [speed, grade, k.abs()]) {
+            return Some((f, true));
+        }
+        let mut s = speed;
+        for _ in 0..EDGE_BACKOFF_TRIES {
+            let p = steady_point_scan(
+                v,
+                s,
+                grade,
+                radius(k.abs()),
+                &self.surface,
+                QUASI_THROTTLE_SCAN,
+            );
+            if p.feasible {
+                return Some((p.fuel_rate_lph, false));
+            }
+            s *= EDGE_BACKOFF;
+        }
+        None
+    }
+}
