@@ -22,6 +22,7 @@
 
 pub mod cli;
 pub mod course;
+pub mod plot;
 pub mod quasi;
 pub mod record;
 pub mod sim;
