@@ -1,8 +1,11 @@
 //! `tracksim performance` and `tracksim steady`: validation sweeps and single operating points.
 
+use std::path::PathBuf;
+
 use clap::Args;
 
 use super::{print_json, VehicleSource};
+use crate::plot::{plot_dir, write_performance_plots};
 use crate::sim::performance::{performance, PerformanceReport};
 use crate::sim::steady::steady_point;
 use crate::units::kph_to_mps;
@@ -17,6 +20,9 @@ pub struct PerformanceArgs {
     /// Speed of the constant-speed radius sweep (the paper's figure 5), km/h.
     #[arg(long, default_value_t = 10.0, value_name = "KPH")]
     pub sweep_speed_kph: f64,
+    /// Write PNG plots (speed on grade, fuel rate versus radius, acceleration) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub plots: Option<PathBuf>,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -53,12 +59,21 @@ const GRADES_PCT: [f64; 7] = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0];
 /// Runs `tracksim performance`.
 pub fn run_performance(vehicle: &VehicleSource, args: &PerformanceArgs) -> anyhow::Result<()> {
     let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
+    // a bad plot folder fails before the sweeps run
+    let plot_dir = args.plots.as_deref().map(plot_dir).transpose()?;
     let rep = performance(&v, &args.surface, args.sweep_speed_kph, &GRADES_PCT, 1e-3)
         .map_err(anyhow::Error::msg)?;
+    let plots = match plot_dir {
+        Some(dir) => write_performance_plots(&dir, &rep)?,
+        None => Vec::new(),
+    };
     if args.json {
         return print_json(&rep);
     }
     print_performance(&rep);
+    for p in plots {
+        println!("  plot: {}", p.display());
+    }
     Ok(())
 }
 

@@ -68,6 +68,19 @@ impl Series {
     }
 }
 
+/// Corner of the plot the legend sits in (pick the one the curves leave free).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LegendCorner {
+    /// Top right (the default).
+    UpperRight,
+    /// Top left.
+    UpperLeft,
+    /// Bottom right.
+    LowerRight,
+    /// Bottom left.
+    LowerLeft,
+}
+
 /// Title, axis labels and layout of a chart.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chart {
@@ -81,6 +94,8 @@ pub struct Chart {
     pub x_log: bool,
     /// Start the vertical axis at zero when every value is positive (fuel rates, speeds).
     pub y_from_zero: bool,
+    /// Where the legend goes.
+    pub legend: LegendCorner,
     /// Image size, pixels (width, height).
     pub size_px: (u32, u32),
 }
@@ -127,6 +142,7 @@ impl Chart {
             y_label: y_label.into(),
             x_log: false,
             y_from_zero: true,
+            legend: LegendCorner::UpperRight,
             size_px: DEFAULT_SIZE_PX,
         }
     }
@@ -134,6 +150,12 @@ impl Chart {
     /// The same chart with a logarithmic horizontal axis.
     pub fn log_x(mut self) -> Self {
         self.x_log = true;
+        self
+    }
+
+    /// The same chart with its legend in `corner`.
+    pub fn legend_at(mut self, corner: LegendCorner) -> Self {
+        self.legend = corner;
         self
     }
 }
@@ -331,7 +353,12 @@ where
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK.mix(0.4))
         .label_font((FAMILY, TICK_PX))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(match chart.legend {
+            LegendCorner::UpperRight => SeriesLabelPosition::UpperRight,
+            LegendCorner::UpperLeft => SeriesLabelPosition::UpperLeft,
+            LegendCorner::LowerRight => SeriesLabelPosition::LowerRight,
+            LegendCorner::LowerLeft => SeriesLabelPosition::LowerLeft,
+        })
         .draw()
         .map_err(e)
 }

@@ -8,6 +8,8 @@
 pub mod chart;
 pub mod error;
 pub mod font;
+pub mod performance;
 
-pub use chart::{line_chart, plot_dir, Chart, Series, SeriesStyle};
+pub use chart::{line_chart, plot_dir, Chart, LegendCorner, Series, SeriesStyle};
 pub use error::PlotError;
+pub use performance::write_performance_plots;

@@ -52,6 +52,10 @@ pub struct PerformanceReport {
     pub speed_on_grade: Vec<GradePoint>,
     /// Full-throttle time from rest to 48 km/h, s.
     pub accel_0_48_s: f64,
+    /// Full-throttle run from rest: (time s, speed km/h), on to near top speed (not in the JSON:
+    /// it is for the plot).
+    #[serde(skip)]
+    pub accel_trace: Vec<(f64, f64)>,
     /// Speed of the radius sweep, km/h.
     pub radius_sweep_speed_kph: f64,
     /// Smallest radius held in steady state at that speed, m.
@@ -96,13 +100,31 @@ pub fn min_radius_m(v: &Vehicle, speed_kph: f64, surface: &Surface, r_max_m: f64
     Some(1.0 / k)
 }
 
-/// Full-throttle time from rest to `target_kph` on level `surface`, s.
-pub fn accel_time_s(
+/// A full-throttle run from rest on level ground.
+#[derive(Debug, Clone, Default)]
+pub struct AccelRun {
+    /// Time the speed first reached the target, s (`None` when it never did).
+    pub time_to_target_s: Option<f64>,
+    /// (time s, speed km/h) every [`ACCEL_TRACE_INTERVAL_S`], from rest to the end of the run.
+    pub trace: Vec<(f64, f64)>,
+}
+
+/// Sampling interval of the acceleration trace, s (smooth at plot scale: the run lasts tens of
+/// seconds, range shifts take about a second).
+pub const ACCEL_TRACE_INTERVAL_S: f64 = 0.1;
+/// The full-throttle run goes on past the target until this fraction of the level top speed, so
+/// the plotted curve shows the approach to top speed (the last few percent take very long).
+pub const ACCEL_TRACE_TOP_FRACTION: f64 = 0.95;
+
+/// Full-throttle run from rest on level `surface`: the time to `target_kph`, and a speed trace
+/// that goes on until `stop_kph` (or [`ACCEL_TIMEOUT_S`]).
+pub fn accel_run(
     v: &Vehicle,
     target_kph: f64,
+    stop_kph: f64,
     surface: &Surface,
     dt_s: f64,
-) -> Result<Option<f64>, SimError> {
+) -> Result<AccelRun, SimError> {
     let ground = Ground {
         grade: Grade::LEVEL,
         surface: *surface,
@@ -113,13 +135,37 @@ pub fn accel_time_s(
         brake: 0.0,
         steer: 0.0,
     };
+    let every = ((ACCEL_TRACE_INTERVAL_S / dt_s).round() as usize).max(1);
+    let mut run = AccelRun {
+        time_to_target_s: None,
+        trace: vec![(0.0, 0.0)],
+    };
+    let mut n = 0usize;
     while sim.state.t < ACCEL_TIMEOUT_S {
         let s = sim.step(full, ground)?;
-        if mps_to_kph(s.speed_mps) >= target_kph {
-            return Ok(Some(sim.state.t));
+        let kph = mps_to_kph(s.speed_mps);
+        n += 1;
+        if n.is_multiple_of(every) {
+            run.trace.push((sim.state.t, kph));
+        }
+        if run.time_to_target_s.is_none() && kph >= target_kph {
+            run.time_to_target_s = Some(sim.state.t);
+        }
+        if run.time_to_target_s.is_some() && kph >= stop_kph {
+            break;
         }
     }
-    Ok(None)
+    Ok(run)
+}
+
+/// Full-throttle time from rest to `target_kph` on level `surface`, s.
+pub fn accel_time_s(
+    v: &Vehicle,
+    target_kph: f64,
+    surface: &Surface,
+    dt_s: f64,
+) -> Result<Option<f64>, SimError> {
+    Ok(accel_run(v, target_kph, target_kph, surface, dt_s)?.time_to_target_s)
 }
 
 /// Runs every sweep on `surface`; the radius sweep at `sweep_speed_kph`.
@@ -139,9 +185,14 @@ pub fn performance(
             speed_kph: max_speed_kph(v, g / 100.0, &surface),
         })
         .collect();
-    let accel = accel_time_s(v, ACCEL_TARGET_KPH, &surface, dt_s)
-        .map_err(|e| e.to_string())?
-        .unwrap_or(f64::NAN);
+    let accel = accel_run(
+        v,
+        ACCEL_TARGET_KPH,
+        ACCEL_TRACE_TOP_FRACTION * top,
+        &surface,
+        dt_s,
+    )
+    .map_err(|e| e.to_string())?;
     let straight = steady_point(v, kph_to_mps(sweep_speed_kph), 0.0, f64::INFINITY, &surface);
     if !straight.feasible {
         return Err(format!(
@@ -177,7 +228,8 @@ pub fn performance(
         surface: surface_name.to_string(),
         top_speed_kph: top,
         speed_on_grade,
-        accel_0_48_s: accel,
+        accel_0_48_s: accel.time_to_target_s.unwrap_or(f64::NAN),
+        accel_trace: accel.trace,
         radius_sweep_speed_kph: sweep_speed_kph,
         min_radius_m: r_min,
         radius_sweep,
