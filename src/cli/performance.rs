@@ -6,7 +6,7 @@ use clap::Args;
 
 use super::{print_json, VehicleSource};
 use crate::plot::{plot_dir, write_performance_plots};
-use crate::sim::performance::{performance, PerformanceReport};
+use crate::sim::performance::{performance, PerformanceReport, DEFAULT_SWEEP_SPEED_KPH};
 use crate::sim::steady::steady_point;
 use crate::units::kph_to_mps;
 use crate::vehicle::model::Vehicle;
@@ -17,8 +17,10 @@ pub struct PerformanceArgs {
     /// Surface for every sweep. Default: dry paved, as for published top speed and gradeability.
     #[arg(long, default_value = "dry_paved", value_name = "NAME")]
     pub surface: String,
-    /// Speed of the constant-speed radius sweep (the paper's figure 5), km/h.
-    #[arg(long, default_value_t = 10.0, value_name = "KPH")]
+    /// Speed of the constant-speed radius sweep (the paper's figure 5), km/h. Default: see
+    /// `DEFAULT_SWEEP_SPEED_KPH` in the library (the lowest speed whose minimum radius is set by
+    /// lateral adhesion, where the model's min-radius fuel rate is about twice straight ahead).
+    #[arg(long, default_value_t = DEFAULT_SWEEP_SPEED_KPH, value_name = "KPH")]
     pub sweep_speed_kph: f64,
     /// Write PNG plots (speed on grade, fuel rate versus radius, acceleration) into this folder.
     #[arg(long, value_name = "DIR")]

@@ -237,6 +237,34 @@ pub fn performance(
     })
 }
 
+/// Default speed of the radius sweep, km/h (the paper's figure 5 does not state its speed).
+///
+/// Measured with `tracksim performance --sweep-speed-kph V` (steady solver, paper-form eq. 8;
+/// the consistent form gives the same picture within 0.3x), minimum radius and fuel rate there
+/// over straight ahead, dry paved / secondary road:
+///
+/// | km/h | R_min dry (m) | ratio dry | ratio secondary | what sets R_min |
+/// |---|---|---|---|---|
+/// | 10 | 4.6 | 7.5 | 6.9 | engine power (HSU stroke at e_max, engine above 2600 rpm) |
+/// | 15 | 4.8 | 6.1 | 5.5 | full yoke (differential stroke 0.6 at the 2400 rpm steer boost) |
+/// | 20 | 6.4 | 5.1 | 4.7 | full yoke |
+/// | 25 | 8.5 | 4.9 | 4.7 | engine power (range 2 with speed yielded at the 2-3 sync) |
+/// | 30 | 11.4 | 3.9 | 3.4 | engine power / lateral adhesion |
+/// | 35 | 15.0 | 3.1 | 2.5 | lateral adhesion, a_y = mu g |
+/// | 40 | 19.6 | 2.4 | 2.05 | lateral adhesion |
+/// | 45 | 24.8 | 1.9 | 1.7 | lateral adhesion |
+///
+/// Below about 35 km/h the straight-ahead rate is small (rolling resistance only: 10-25 L/h)
+/// while a minimum-radius turn drives the engine to 2400-2700 rpm against the turning moment
+/// (M·Omega), the longitudinal drag of the shifted centre of rotation (m·Omega²·dY) and HSU
+/// losses of 45-85 kW, so the ratio is 4-10x, well above the paper's "about double". From
+/// 35 km/h the minimum radius is set by adhesion (the vehicle's own limit rather than the
+/// estimated yoke authority and steer boost), and there the ratio falls through 2 between 40 and
+/// 45 km/h. 40 km/h is the default: the lowest speed of that regime at which the ratio is about
+/// twice on both surfaces. This is a choice of operating point, not a validation: the ratio moves
+/// steeply with speed and the paper's speed is unknown.
+pub const DEFAULT_SWEEP_SPEED_KPH: f64 = 40.0;
+
 /// Largest radius of the sweep, m (beyond it the turn costs next to nothing).
 pub const RADIUS_SWEEP_START_M: f64 = 500.0;
 /// Points of the sweep between the start radius and the minimum.

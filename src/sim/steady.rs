@@ -25,8 +25,14 @@ use crate::vehicle::transmission::ratio_control::RatioController;
 const THROTTLE_SCAN: usize = 200;
 /// Relative margin that keeps a ratio-limited point just inside the top range's span.
 const RATIO_EDGE: f64 = 1e-9;
-/// Iterations of the steer-boost fixed point (it converges geometrically; a handful suffice).
-const STEER_BOOST_ITERATIONS: usize = 30;
+/// Differential stroke of the probe that measures `d(g_R - g_L)/dd` (exact for any size: the
+/// ratio is linear in the strokes).
+const PROBE_D: f64 = 0.1;
+/// Bisection steps on engine speed for the steer-boost fixed point and the speed-yield point
+/// (2^-50 of a ~250 rad/s bracket: below round-off of the strokes that depend on it).
+const SPEED_BISECTION_STEPS: usize = 50;
+/// Stroke (and yoke) slack accepted at a limit: round-off of the bisections, not a physical margin.
+const STROKE_TOLERANCE: f64 = 1e-9;
 /// Bisection iterations on the throttle (2^-40 of the bracket).
 const BISECTION_STEPS: usize = 40;
 
@@ -166,11 +172,18 @@ struct Kin {
     d: f64,
 }
 
-fn kinematics(v: &Vehicle, s: [f64; 2], w: f64) -> Result<Kin, String> {
-    let g = [s[0] / w, s[1] / w];
-    let g_mean = 0.5 * (g[0] + g[1]);
+impl Kin {
+    /// Stroke the two HSUs need together, `|e_avg| + |d|` (the allocation's budget is `e_max`).
+    fn stroke_sum(&self) -> f64 {
+        self.e_avg.abs() + self.d.abs()
+    }
+}
+
+/// The forward range whose ratio span holds the mean sprocket/engine ratio of `s` at `w`.
+fn slot_for(v: &Vehicle, s: [f64; 2], w: f64) -> Result<RangeSlot, String> {
+    let g_mean = 0.5 * (s[0] + s[1]) / w;
     let sched = &v.schedule;
-    let slot = (0..sched.forward.len())
+    (0..sched.forward.len())
         .map(RangeSlot::Forward)
         .find(|&sl| {
             let rr = sched.ratio(sl);
@@ -182,21 +195,118 @@ fn kinematics(v: &Vehicle, s: [f64; 2], w: f64) -> Result<Kin, String> {
                 "the speed needs a sprocket/engine ratio of {g_mean:.4}, outside the forward ratio span at {:.0} rpm",
                 radps_to_rpm(w)
             )
-        })?;
-    let rr = *sched.ratio(slot);
+        })
+}
+
+/// Mean and differential stroke in `slot` for sprocket speeds `s` at engine speed `w`.
+fn kinematics_in(v: &Vehicle, slot: RangeSlot, s: [f64; 2], w: f64) -> Result<Kin, String> {
+    let g = [s[0] / w, s[1] / w];
+    let g_mean = 0.5 * (g[0] + g[1]);
+    let rr = *v.schedule.ratio(slot);
     let e_avg = rr.stroke_for(g_mean);
-    // Differential stroke for the wanted sprocket ratio difference (linear in d).
+    // Differential stroke for the wanted sprocket ratio difference (linear in d): strokes
+    // e_avg -+ d give g_R - g_L = per_d * d. (Up to this fix the probe's difference was divided
+    // by 2 * PROBE_D, which doubled every steady turn's differential stroke: at 25 km/h on R 16 m
+    // it asked for d = 0.85 where the dynamic maneuver holds the turn with 0.43.)
     let probe = v
         .transmission
-        .sprocket_ratio(rr.range, [e_avg - 0.1, e_avg + 0.1])
+        .sprocket_ratio(rr.range, [e_avg - PROBE_D, e_avg + PROBE_D])
         .ok_or("transmission has no solution")?;
-    let per_d = (probe[1] - probe[0]) / 0.2;
+    let per_d = (probe[1] - probe[0]) / PROBE_D;
     Ok(Kin {
         slot,
         rr,
         e_avg,
         d: (g[1] - g[0]) / per_d,
     })
+}
+
+fn kinematics(v: &Vehicle, s: [f64; 2], w: f64) -> Result<Kin, String> {
+    kinematics_in(v, slot_for(v, s, w)?, s, w)
+}
+
+/// The yoke that commands differential stroke `kin.d` (the controller's `d = yoke * scale`).
+fn yoke_for(v: &Vehicle, kin: &Kin) -> f64 {
+    kin.d / v.schedule.yoke_scale(kin.slot, kin.e_avg)
+}
+
+/// The engine speed the controller settles at in a steady turn, and the strokes there.
+///
+/// The controller's engine target is `h(w) = max(w_base, min(1, |yoke(w)|) * w_boost)`
+/// (`RatioController::engine_target_radps`), and the yoke a steady turn needs falls as the engine
+/// speeds up (`d ~ 1/w`, the HSU pumps are geared to the input). The steady speed is the fixed
+/// point `w = h(w)`. Iterating `w <- h(w)` does not converge: `h ~ 1/w` has slope -1 at the fixed
+/// point, so the iteration cycles between two speeds (it did, up to this fix: a 2-cycle between
+/// e.g. 1750 and 2400 rpm at 25 km/h on R 22 m, and the point came out at whichever the 30th
+/// iterate was). `w - h(w)` rises monotonically with `w`, so bisection on `[w_base, h_max]` finds
+/// the fixed point.
+fn boost_fixed_point(
+    v: &Vehicle,
+    controller: &RatioController,
+    s: [f64; 2],
+    w_base: f64,
+) -> Result<(f64, Kin), String> {
+    let target = |kin: &Kin| controller.engine_target_radps(w_base, yoke_for(v, kin));
+    let kin = kinematics(v, s, w_base)?;
+    if target(&kin) <= w_base {
+        return Ok((w_base, kin));
+    }
+    let (mut lo, mut hi) = (w_base, controller.engine_target_radps(w_base, 1.0));
+    for _ in 0..SPEED_BISECTION_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if target(&kinematics(v, s, mid)?) > mid {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok((hi, kinematics(v, s, hi)?))
+}
+
+/// The steady state of the allocation's speed-yield rule (`RangeSchedule::allocate`).
+///
+/// Near a range's high-speed end, when propulsion and steering together ask for more than `e_max`,
+/// the controller holds the mean stroke at `e_max - |d|` and the upshift waits: the vehicle keeps
+/// its speed only with the engine above its target, `w > h(w)`, where the ratio it can apply
+/// carries the vehicle. In steady state that is the lowest `w >= w_fp` at which
+/// `|e_avg(w)| + |d(w)| <= e_max` in the yielding range `slot`: raising `w` lowers the ratio, so
+/// `e_avg` backs away from the range end and `d ~ 1/w` shrinks, and the stroke sum falls
+/// monotonically down to the middle of the range. `None` when even the middle does not fit.
+fn speed_yield_point(
+    v: &Vehicle,
+    slot: RangeSlot,
+    s: [f64; 2],
+    w_fp: f64,
+) -> Result<Option<(f64, Kin)>, String> {
+    let rr = *v.schedule.ratio(slot);
+    let e_max = v.schedule.e_max;
+    let s_mean = 0.5 * (s[0] + s[1]);
+    // inside the range: g below its high-speed end; at most the middle of its stroke sweep
+    let w_end = s_mean / rr.g_end() * (1.0 + RATIO_EDGE);
+    let w_mid = s_mean / rr.g(0.5 * (rr.stroke_start + rr.stroke_end));
+    let lo0 = w_fp.max(w_end);
+    if lo0 >= w_mid || kinematics_in(v, slot, s, w_mid)?.stroke_sum() > e_max {
+        return Ok(None);
+    }
+    let (mut lo, mut hi) = (lo0, w_mid);
+    if kinematics_in(v, slot, s, lo)?.stroke_sum() <= e_max {
+        hi = lo;
+    } else {
+        for _ in 0..SPEED_BISECTION_STEPS {
+            let mid = 0.5 * (lo + hi);
+            if kinematics_in(v, slot, s, mid)?.stroke_sum() > e_max {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+    }
+    Ok(Some((hi, kinematics_in(v, slot, s, hi)?)))
+}
+
+/// Whether mean stroke `e_avg` is on the high-speed side of its range (the allocation's test).
+fn toward_end(kin: &Kin) -> bool {
+    (kin.e_avg - kin.rr.stroke_start).abs() > (kin.e_avg - kin.rr.stroke_end).abs()
 }
 
 fn candidate(
@@ -227,24 +337,41 @@ fn candidate(
         .scheduled_speed_radps(th)
         .max(0.5 * (s[0] + s[1]) / g_top * (1.0 + RATIO_EDGE));
     // The controller raises the engine target with the steer demand, and the demand (the yoke
-    // for the needed differential stroke) falls as the engine speeds up: a fixed point, reached
-    // by iteration (yoke ~ 1/w makes the map a contraction).
-    let mut w = w_base;
-    let mut kin = kinematics(v, s, w)?;
-    for _ in 0..STEER_BOOST_ITERATIONS {
-        let yoke = kin.d / v.schedule.yoke_scale(kin.slot, kin.e_avg);
-        let w_next = controller.engine_target_radps(w_base, yoke);
-        if (w_next - w).abs() <= 1e-9 * w {
-            break;
+    // for the needed differential stroke) falls as the engine speeds up: a fixed point.
+    let (mut w, mut kin) = boost_fixed_point(v, controller, s, w_base)?;
+    let sched = &v.schedule;
+    if kin.stroke_sum() > sched.e_max + STROKE_TOLERANCE {
+        // Mirror the allocation: at a range's high-speed end speed yields (the engine runs above
+        // its target); at the low-speed end of range i + 1 steering yields there, but the
+        // controller may hold range i with speed yielded (the upshift waits while the driver
+        // steers), which is the state that can hold the turn.
+        let yielding = if toward_end(&kin) {
+            Some(kin.slot)
+        } else {
+            match kin.slot {
+                RangeSlot::Forward(i) if i > 0 => Some(RangeSlot::Forward(i - 1)),
+                _ => None,
+            }
+        };
+        if let Some(slot) = yielding {
+            if let Some((w_y, kin_y)) = speed_yield_point(v, slot, s, w)? {
+                w = w_y;
+                kin = kin_y;
+            }
         }
-        w = w_next;
-        kin = kinematics(v, s, w)?;
+    }
+    let yoke = yoke_for(v, &kin);
+    if yoke.abs() > 1.0 + STROKE_TOLERANCE {
+        return Err(format!(
+            "the turn needs {:.2} of full yoke (differential stroke {:.2}), more than the yoke gives",
+            yoke.abs(),
+            kin.d
+        ));
     }
     let (rr, e_avg, d) = (kin.rr, kin.e_avg, kin.d);
     let t = &v.transmission;
-    let sched = &v.schedule;
     let e = [e_avg - d, e_avg + d];
-    if e.iter().any(|x| x.abs() > sched.e_max + 1e-12) {
+    if e.iter().any(|x| x.abs() > sched.e_max + STROKE_TOLERANCE) {
         return Err(format!(
             "the turn needs HSU strokes {:.2} / {:.2}, beyond the {:.2} limit",
             e[0], e[1], sched.e_max
