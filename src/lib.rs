@@ -26,6 +26,7 @@ pub mod calib;
 pub mod cli;
 pub mod course;
 pub mod parallel;
+pub mod plot;
 pub mod quasi;
 pub mod record;
 pub mod sim;
