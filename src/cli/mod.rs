@@ -4,6 +4,7 @@
 //! Errors go to stderr with the file, key or line they concern and exit with status 1.
 
 mod calibrate;
+mod compare;
 mod course_arg;
 mod lap;
 mod maneuver;
@@ -69,6 +70,11 @@ pub enum Command {
     /// vehicle and course files and fit-report.md to --out. The with-steer fuel and the
     /// steering delta are predictions; the report gives their errors.
     Calibrate(calibrate::CalibrateArgs),
+    /// The main job (also what bare `tracksim` runs, recording to munson.rrd): dynamic laps with
+    /// the PID driver and the quasi-dynamic method at the same targets (default 15-50 km/h), in
+    /// parallel, in one table with the paper's Table 1 (average speed km/h, fuel L/100 km,
+    /// steering delta %, differences %) and a per-lap fuel breakdown (L).
+    Compare(compare::CompareArgs),
 }
 
 /// Parses the command line, runs the command and maps errors to exit status 1.
@@ -94,11 +100,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Calibrate(args)) => calibrate::run(&vehicle, &args),
         Some(Command::Quasi(args)) => quasi::run(&vehicle, &args),
         Some(Command::Performance(args)) => performance::run_performance(&vehicle, &args),
-        None => {
-            // The main job (dynamic-versus-quasi comparison) arrives with the quasi-dynamic
-            // issue; until then the bare command shows the transmission table.
-            transmission::run(&vehicle, &transmission::TransmissionArgs::default())
-        }
+        Some(Command::Compare(args)) => compare::run(&vehicle, &args),
+        None => compare::run(&vehicle, &compare::CompareArgs::bare()),
     }
 }
 

@@ -48,7 +48,7 @@ impl RunRecorder {
         closed: bool,
         dt_s: f64,
     ) -> anyhow::Result<Self> {
-        let mut rec: Box<dyn Recorder> = if let Some(p) = &target.rrd {
+        let rec: Box<dyn Recorder> = if let Some(p) = &target.rrd {
             Box::new(RerunRecorder::to_file(p.clone(), RerunOptions::default())?)
         } else if let Some(url) = &target.connect {
             Box::new(RerunRecorder::connect(url, RerunOptions::live())?)
@@ -57,6 +57,20 @@ impl RunRecorder {
         } else {
             Box::new(NullRecorder)
         };
+        Self::with_recorder(rec, target.rate_hz, vehicle, run_name, course, closed, dt_s)
+    }
+
+    /// Like [`RunRecorder::open`] with a recorder made by the caller (e.g. an in-memory Rerun
+    /// recording of one of several parallel laps) and a recording rate in Hz.
+    pub fn with_recorder(
+        mut rec: Box<dyn Recorder>,
+        rate_hz: f64,
+        vehicle: &Vehicle,
+        run_name: &str,
+        course: &[[f64; 3]],
+        closed: bool,
+        dt_s: f64,
+    ) -> anyhow::Result<Self> {
         rec.begin(&RunMeta {
             run_name,
             signals: plant_signal_set(),
@@ -70,7 +84,7 @@ impl RunRecorder {
         })?;
         Ok(Self {
             rec,
-            dec: Decimator::new(dt_s, target.rate_hz)?,
+            dec: Decimator::new(dt_s, rate_hz)?,
             k: 0,
             row: [0.0; N_SIGNALS],
             density: vehicle.engine.fuel_density_kg_per_l(),
@@ -115,6 +129,16 @@ impl RunRecorder {
     /// Records an event.
     pub fn event(&mut self, t: f64, level: EventLevel, text: &str) {
         self.rec.event(t, level, text);
+    }
+
+    /// Records a per-metre profile on the distance timeline (see [`Recorder::profile`]).
+    pub fn profile(
+        &mut self,
+        name: &str,
+        distance_m: &[f64],
+        series: &[(&str, &[f64])],
+    ) -> anyhow::Result<()> {
+        Ok(self.rec.profile(name, distance_m, series)?)
     }
 
     /// Flushes and closes; returns a description of what was written.

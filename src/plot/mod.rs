@@ -6,10 +6,12 @@
 //! embedded in the binary ([`font`]), so charts render the same on a machine with no system fonts.
 
 pub mod chart;
+pub mod compare;
 pub mod error;
 pub mod font;
 pub mod performance;
 
 pub use chart::{line_chart, plot_dir, Chart, LegendCorner, Series, SeriesStyle};
+pub use compare::{write_compare_plots, ComparePlotData};
 pub use error::PlotError;
 pub use performance::write_performance_plots;

@@ -26,7 +26,10 @@ pub use self::error::RecordError;
 pub use self::recorder::{
     EventLevel, Footprint, NullRecorder, Pose2, RecordSummary, Recorder, RunMeta,
 };
-pub use self::rerun::{OpenOn, RerunOptions, RerunRecorder, DEFAULT_VIEWER_URL};
+pub use self::rerun::{
+    write_memory_recordings, MemoryRecording, OpenOn, RerunOptions, RerunRecorder,
+    DEFAULT_VIEWER_URL,
+};
 pub use self::signals::{
     Signal, SignalSet, LOOKAHEAD_X_ENTITY, LOOKAHEAD_Y_ENTITY, RESERVED_ROOTS,
 };

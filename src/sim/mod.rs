@@ -2,6 +2,7 @@
 //! runners that drive it with a [`drivers::Driver`].
 
 pub mod audit;
+pub mod breakdown;
 pub mod integrator;
 pub mod lap;
 pub mod maneuver;

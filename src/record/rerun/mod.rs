@@ -101,13 +101,15 @@ impl RerunOptions {
 enum Target {
     File(PathBuf),
     Viewer(String),
+    /// In memory, to be written with others into one file ([`write_memory_recordings`]).
+    Memory(String),
 }
 
 impl Target {
     fn name(&self) -> String {
         match self {
             Self::File(p) => p.display().to_string(),
-            Self::Viewer(u) => u.clone(),
+            Self::Viewer(u) | Self::Memory(u) => u.clone(),
         }
     }
 
@@ -122,6 +124,10 @@ impl Target {
             },
             Self::Viewer(url) => RecordError::Viewer {
                 url: url.clone(),
+                message,
+            },
+            Self::Memory(name) => RecordError::Write {
+                path: PathBuf::from(name),
                 message,
             },
         }
@@ -198,11 +204,31 @@ impl RerunRecorder {
         Ok(Self::new(rec, Target::Viewer(url.to_owned()), options))
     }
 
+    /// Records into memory; several such recordings (e.g. the laps of `tracksim compare`, run
+    /// in parallel) are written into one `.rrd` by [`write_memory_recordings`], each as its own
+    /// recording. `name` names it in errors.
+    pub fn to_memory(
+        name: &str,
+        options: RerunOptions,
+    ) -> Result<(Self, MemoryRecording), RecordError> {
+        let (rec, storage) =
+            RecordingStreamBuilder::new(APP_ID)
+                .memory()
+                .map_err(|e| RecordError::Create {
+                    path: PathBuf::from(name),
+                    message: e.to_string(),
+                })?;
+        Ok((
+            Self::new(rec, Target::Memory(name.to_owned()), options),
+            MemoryRecording(storage),
+        ))
+    }
+
     fn new(rec: RecordingStream, target: Target, options: RerunOptions) -> Self {
         let summary = RecordSummary {
             files: match &target {
                 Target::File(p) => vec![p.clone()],
-                Target::Viewer(_) => Vec::new(),
+                Target::Viewer(_) | Target::Memory(_) => Vec::new(),
             },
             ..RecordSummary::default()
         };
@@ -273,7 +299,7 @@ impl RerunRecorder {
             }
         }
         let flushed = match self.target {
-            Target::File(_) => rec.flush_blocking(),
+            Target::File(_) | Target::Memory(_) => rec.flush_blocking(),
             Target::Viewer(_) => rec.flush_with_timeout(VIEWER_FLUSH_TIMEOUT),
         };
         // Dropping the file sink finishes the file (footer with the chunk manifest).
@@ -446,6 +472,34 @@ impl Recorder for RerunRecorder {
     fn finish(mut self: Box<Self>) -> Result<RecordSummary, RecordError> {
         self.close()
     }
+}
+
+/// The storage of a recording made with [`RerunRecorder::to_memory`].
+pub struct MemoryRecording(::rerun::sink::MemorySinkStorage);
+
+/// Writes finished memory recordings into one `.rrd` at `path`, each as its own recording
+/// (the viewer lists them side by side). Written beside and renamed, so a failure never leaves
+/// half a file.
+pub fn write_memory_recordings(
+    path: &std::path::Path,
+    recordings: &[MemoryRecording],
+) -> Result<u64, RecordError> {
+    let sinks: Vec<&::rerun::sink::MemorySinkStorage> = recordings.iter().map(|r| &r.0).collect();
+    let bytes =
+        ::rerun::sink::MemorySinkStorage::concat_memory_sinks_as_bytes(&sinks).map_err(|e| {
+            RecordError::Write {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            }
+        })?;
+    let tmp = path.with_extension("rrd.tmp");
+    let io = |e: std::io::Error| RecordError::Write {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    std::fs::write(&tmp, &bytes).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)?;
+    Ok(bytes.len() as u64)
 }
 
 impl Drop for RerunRecorder {

@@ -1,0 +1,556 @@
+//! `tracksim compare` (and bare `tracksim`): the main job. Dynamic laps with the PID driver and
+//! the paper's quasi-dynamic method at the same targets, in parallel, in one table beside the
+//! paper's Table 1; a per-lap fuel breakdown; optional `.rrd` with every lap and its
+//! quasi-dynamic profile overlaid on the course-distance timeline; optional PNG plots.
+
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+use clap::Args;
+use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
+use serde::Serialize;
+
+use super::course_arg::{parse_speeds, CourseArgs, Speeds, TABLE1_SPEEDS};
+use super::record_run::RunRecorder;
+use super::{print_json, VehicleSource};
+use crate::course::Course;
+use crate::plot::{write_compare_plots, ComparePlotData};
+use crate::quasi::paper::{PaperRow, Side};
+use crate::quasi::{quasi_table, QuasiModel, QuasiRow, Start, TableResolution};
+use crate::record::{
+    write_memory_recordings, MemoryRecording, RerunOptions, RerunRecorder, DEFAULT_RECORD_RATE_HZ,
+};
+use crate::sim::breakdown::FuelBreakdown;
+use crate::sim::lap::{run_lap, LapOptions, LapReport};
+use crate::sim::state::idx;
+use crate::units::{kph_to_mps, mps_to_kph};
+use crate::vehicle::model::Vehicle;
+
+/// The bare command's recording.
+pub const DEFAULT_RRD: &str = "munson.rrd";
+
+/// Options of `tracksim compare`.
+#[derive(Debug, Clone, Args)]
+pub struct CompareArgs {
+    /// The course.
+    #[command(flatten)]
+    pub course: CourseArgs,
+    /// Target speeds, km/h, comma-separated.
+    #[arg(long, default_value = TABLE1_SPEEDS, value_parser = parse_speeds, value_name = "KPH,...")]
+    pub speeds: Speeds,
+    /// Write every dynamic lap (one recording each) with its quasi-dynamic speed and fuel-rate
+    /// profile overlaid on the course-distance timeline to this Rerun file.
+    #[arg(long, value_name = "FILE")]
+    pub rrd: Option<PathBuf>,
+    /// Recording rate, Hz.
+    #[arg(long, default_value_t = DEFAULT_RECORD_RATE_HZ, value_name = "HZ")]
+    pub record_hz: f64,
+    /// Write PNG plots (fuel economy against the paper, steering delta, speed along the course)
+    /// into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub plots: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl CompareArgs {
+    /// The bare command: Munson clockwise, Table 1 targets, recorded to munson.rrd.
+    pub fn bare() -> Self {
+        Self {
+            course: CourseArgs {
+                course: "munson".into(),
+                direction: None,
+            },
+            speeds: parse_speeds(TABLE1_SPEEDS).expect("the Table 1 speeds parse"),
+            rrd: Some(PathBuf::from(DEFAULT_RRD)),
+            record_hz: DEFAULT_RECORD_RATE_HZ,
+            plots: None,
+            threads: None,
+            json: false,
+        }
+    }
+}
+
+/// Average speed and fuel of one method at one target.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Method {
+    /// Average speed, km/h.
+    pub avg_speed_kph: f64,
+    /// Fuel economy, L/100 km.
+    pub fuel_l_per_100km: f64,
+}
+
+/// The dynamic lap's figures.
+#[derive(Debug, Clone, Serialize)]
+pub struct Dynamic {
+    /// Average speed, km/h.
+    pub avg_speed_kph: f64,
+    /// Fuel economy, L/100 km.
+    pub fuel_l_per_100km: f64,
+    /// Largest cross-track error, m.
+    pub cross_track_max_m: f64,
+    /// RMS cross-track error, m.
+    pub cross_track_rms_m: f64,
+    /// Whether the lap was completed.
+    pub completed: bool,
+    /// Lap time, s.
+    pub lap_time_s: f64,
+    /// Fuel, L.
+    pub fuel_l: f64,
+    /// Where the fuel went.
+    pub breakdown: FuelBreakdown,
+    /// Energy audit closure of the lap.
+    pub audit_closure: f64,
+    /// Wall time of this lap, s.
+    pub wall_time_s: f64,
+}
+
+/// One row of the comparison.
+#[derive(Debug, Clone, Serialize)]
+pub struct CompareRow {
+    /// Target speed, km/h.
+    pub target_kph: f64,
+    /// Quasi-dynamic, course curvature set to zero.
+    pub quasi_no_steer: Method,
+    /// Quasi-dynamic with steering.
+    pub quasi_steer: Method,
+    /// Dynamic lap with the PID driver.
+    pub dynamic: Dynamic,
+    /// The paper's Table 1 row at this target, if any.
+    pub paper: Option<PaperRow>,
+    /// Quasi steering delta, %.
+    pub quasi_steer_delta_pct: f64,
+    /// Dynamic fuel against quasi with steering, %.
+    pub dynamic_vs_quasi_pct: f64,
+    /// Quasi with steering against the paper's with-steering fuel, %.
+    pub quasi_vs_paper_pct: Option<f64>,
+}
+
+/// Timing of the run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Timing {
+    /// Whole command, s.
+    pub wall_time_s: f64,
+    /// Quasi-dynamic tables and laps, s.
+    pub quasi_s: f64,
+    /// Steady-state table build alone, s.
+    pub quasi_tables_s: f64,
+    /// Dynamic laps (parallel), s.
+    pub dynamic_s: f64,
+    /// Sum of the single laps' wall times, s.
+    pub dynamic_serial_s: f64,
+    /// Threads used.
+    pub threads: usize,
+    /// `dynamic_serial_s / (threads x dynamic_s)`.
+    pub parallel_efficiency: f64,
+}
+
+/// What `tracksim compare --json` prints.
+#[derive(Debug, Clone, Serialize)]
+pub struct CompareReport {
+    /// Course name.
+    pub course: String,
+    /// Both methods start from rest on the start line.
+    pub start: Start,
+    /// The rows.
+    pub rows: Vec<CompareRow>,
+    /// Timing.
+    pub timing: Timing,
+    /// Files written.
+    pub written: Vec<String>,
+}
+
+fn method(s: &Side) -> Method {
+    Method {
+        avg_speed_kph: s.avg_speed_kph,
+        fuel_l_per_100km: s.fuel_l_per_100km,
+    }
+}
+
+/// One dynamic lap's results: report, closed-throttle fuel, per-metre speed, recording.
+struct LapRun {
+    report: LapReport,
+    idle_l: f64,
+    speed_profile: Vec<(f64, f64)>,
+    recording: Option<MemoryRecording>,
+    wall_s: f64,
+}
+
+fn dynamic_lap(
+    v: &Vehicle,
+    course: &Course,
+    target: f64,
+    quasi: &QuasiRow,
+    record_hz: Option<f64>,
+) -> anyhow::Result<LapRun> {
+    let wall = std::time::Instant::now();
+    // Standing start, as the quasi lap: from rest on the start line, one lap.
+    let opts = LapOptions {
+        run_in_m: 0.0,
+        ..LapOptions::default()
+    };
+    let density = v.engine.fuel_density_kg_per_l();
+    let mut rec = match record_hz {
+        Some(hz) => {
+            let name = format!("{} dynamic lap {target} km/h", course.name());
+            let (r, storage) = RerunRecorder::to_memory(&name, RerunOptions::default())?;
+            let geometry: Vec<[f64; 3]> = (0..course.sample_count())
+                .map(|i| [course.x_m()[i], course.y_m()[i], course.z_m()[i]])
+                .collect();
+            Some((
+                RunRecorder::with_recorder(
+                    Box::new(r),
+                    hz,
+                    v,
+                    &name,
+                    &geometry,
+                    course.is_closed(),
+                    opts.dt_s,
+                )?,
+                storage,
+            ))
+        }
+        None => None,
+    };
+    let mut idle_kg = 0.0;
+    let mut profile = Vec::with_capacity(course.sample_count() + 16);
+    let mut next_m = 0.0;
+    let dt = opts.dt_s;
+    let report = run_lap(v, course, target, &opts, &mut |sim, s, d| {
+        if s.controls.throttle <= 0.0 {
+            idle_kg += s.fuel_kgps * dt;
+        }
+        let dist = sim.state.y[idx::DISTANCE];
+        if dist >= next_m {
+            profile.push((dist, mps_to_kph(s.speed_mps)));
+            next_m += course.spacing_m();
+        }
+        if let Some((r, _)) = rec.as_mut() {
+            let z = if d.station_m.is_finite() {
+                drivers::PathPreview::point_at(course, d.station_m).z_m
+            } else {
+                0.0
+            };
+            r.step(sim, s, d, z);
+        }
+    });
+    let recording = match rec {
+        Some((mut r, storage)) => {
+            if let Err(e) = &report {
+                r.event(f64::NAN, crate::record::EventLevel::Error, &e.to_string());
+            }
+            let lap = &quasi.laps[1];
+            let st: Vec<f64> = lap.profile.iter().map(|p| p.station_m).collect();
+            let sp: Vec<f64> = lap
+                .profile
+                .iter()
+                .map(|p| mps_to_kph(p.speed_mps))
+                .collect();
+            let fr: Vec<f64> = lap.profile.iter().map(|p| p.fuel_rate_lph).collect();
+            r.profile("quasi", &st, &[("vehicle/speed", &sp), ("fuel/rate", &fr)])?;
+            r.finish()?;
+            Some(storage)
+        }
+        None => None,
+    };
+    let report = report?;
+    Ok(LapRun {
+        report,
+        idle_l: idle_kg / density,
+        speed_profile: profile,
+        recording,
+        wall_s: wall.elapsed().as_secs_f64(),
+    })
+}
+
+/// Runs the command.
+pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
+    let wall = std::time::Instant::now();
+    let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
+    let course = args.course.load()?;
+    let targets = args.speeds.0.clone();
+    if let Some(dir) = &args.plots {
+        crate::plot::plot_dir(dir)?; // a bad folder fails before the runs
+    }
+    if let Some(p) = &args.rrd {
+        if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+            anyhow::ensure!(
+                dir.is_dir(),
+                "{}: the folder for --rrd does not exist",
+                dir.display()
+            );
+        }
+    }
+    let threads = args
+        .threads
+        .unwrap_or_else(crate::parallel::default_threads);
+    let surface = v.surface(&v.default_surface)?;
+    let v_max = targets.iter().copied().fold(0.0, f64::max);
+    let tq = std::time::Instant::now();
+    let model = QuasiModel::build(
+        &v,
+        &surface,
+        &course,
+        kph_to_mps(v_max),
+        &TableResolution::default(),
+        threads,
+    )?;
+    let quasi = quasi_table(&model, &course, &targets, Start::Standing)?;
+    let quasi_s = tq.elapsed().as_secs_f64();
+
+    let bar = if args.json {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(targets.len() as u64)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "dynamic laps {bar:30} {pos}/{len} [{elapsed}] {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let td = std::time::Instant::now();
+    let record_hz = args.rrd.as_ref().map(|_| args.record_hz);
+    let failures = Mutex::new(Vec::new());
+    let laps = crate::parallel::map(targets.len(), threads, |i| {
+        let r = dynamic_lap(&v, &course, targets[i], &quasi.rows[i], record_hz);
+        bar.inc(1);
+        bar.set_message(format!("{} km/h done", targets[i]));
+        if let Err(e) = &r {
+            failures
+                .lock()
+                .expect("no poisoned lock")
+                .push(format!("{} km/h: {e:#}", targets[i]));
+        }
+        r.ok()
+    });
+    bar.finish_and_clear();
+    let dynamic_s = td.elapsed().as_secs_f64();
+    let failures = failures.into_inner().expect("no poisoned lock");
+    let mut written = Vec::new();
+    let mut laps = laps;
+    // Write what was recorded even when a lap failed: a run never loses what it recorded.
+    if let Some(p) = &args.rrd {
+        let recs: Vec<MemoryRecording> = laps
+            .iter_mut()
+            .flatten()
+            .filter_map(|l| l.recording.take())
+            .collect();
+        if !recs.is_empty() {
+            let bytes = write_memory_recordings(p, &recs)?;
+            written.push(format!(
+                "{} ({} laps, {:.1} MB)",
+                p.display(),
+                recs.len(),
+                bytes as f64 / 1e6
+            ));
+        }
+    }
+    if !failures.is_empty() {
+        anyhow::bail!("dynamic laps failed: {}", failures.join("; "));
+    }
+    let laps: Vec<LapRun> = laps.into_iter().flatten().collect();
+    let rows: Vec<CompareRow> = quasi
+        .rows
+        .iter()
+        .zip(&laps)
+        .map(|(q, l)| {
+            let r = &l.report;
+            let dynamic = Dynamic {
+                avg_speed_kph: r.avg_speed_kph,
+                fuel_l_per_100km: r.fuel_l_per_100km,
+                cross_track_max_m: r.cross_track_max_m,
+                cross_track_rms_m: r.cross_track_rms_m,
+                completed: r.completed,
+                lap_time_s: r.lap_time_s,
+                fuel_l: r.fuel_l,
+                breakdown: FuelBreakdown::from_audit(&r.audit, r.fuel_l, l.idle_l),
+                audit_closure: r.audit.closure_error,
+                wall_time_s: l.wall_s,
+            };
+            CompareRow {
+                target_kph: q.target_kph,
+                quasi_no_steer: method(&q.no_steer),
+                quasi_steer: method(&q.steer),
+                dynamic_vs_quasi_pct: 100.0
+                    * (dynamic.fuel_l_per_100km / q.steer.fuel_l_per_100km - 1.0),
+                quasi_vs_paper_pct: q
+                    .paper
+                    .map(|p| 100.0 * (q.steer.fuel_l_per_100km / p.steer.fuel_l_per_100km - 1.0)),
+                dynamic,
+                paper: q.paper,
+                quasi_steer_delta_pct: q.steer_delta_pct,
+            }
+        })
+        .collect();
+    if let Some(dir) = &args.plots {
+        let pts = |f: &dyn Fn(&CompareRow) -> Option<f64>| -> Vec<(f64, f64)> {
+            rows.iter()
+                .filter_map(|r| f(r).map(|y| (r.target_kph, y)))
+                .collect()
+        };
+        let data = ComparePlotData {
+            quasi_no_steer: pts(&|r| Some(r.quasi_no_steer.fuel_l_per_100km)),
+            quasi_steer: pts(&|r| Some(r.quasi_steer.fuel_l_per_100km)),
+            dynamic: pts(&|r| Some(r.dynamic.fuel_l_per_100km)),
+            paper_no_steer: pts(&|r| r.paper.map(|p| p.no_steer.fuel_l_per_100km)),
+            paper_steer: pts(&|r| r.paper.map(|p| p.steer.fuel_l_per_100km)),
+            quasi_delta: pts(&|r| Some(r.quasi_steer_delta_pct)),
+            paper_delta: pts(&|r| r.paper.map(|p| p.steer_delta_pct)),
+            speed_profiles: quasi
+                .rows
+                .iter()
+                .zip(&laps)
+                .map(|(q, l)| {
+                    let qp = q.laps[1]
+                        .profile
+                        .iter()
+                        .map(|p| (p.station_m, mps_to_kph(p.speed_mps)))
+                        .collect();
+                    (
+                        format!("{:.0} km/h", q.target_kph),
+                        qp,
+                        l.speed_profile.clone(),
+                    )
+                })
+                .collect(),
+        };
+        for p in write_compare_plots(dir, &data)? {
+            written.push(p.display().to_string());
+        }
+    }
+    let dynamic_serial_s: f64 = laps.iter().map(|l| l.wall_s).sum();
+    let used = threads.min(targets.len()).max(1);
+    let rep = CompareReport {
+        course: course.name().to_string(),
+        start: Start::Standing,
+        rows,
+        timing: Timing {
+            wall_time_s: wall.elapsed().as_secs_f64(),
+            quasi_s,
+            quasi_tables_s: model.tables.stats().build_s,
+            dynamic_s,
+            dynamic_serial_s,
+            threads: used,
+            parallel_efficiency: dynamic_serial_s / (used as f64 * dynamic_s),
+        },
+        written,
+    };
+    if args.json {
+        return print_json(&rep);
+    }
+    print_table(&rep);
+    Ok(())
+}
+
+fn print_table(r: &CompareReport) {
+    println!(
+        "{}: dynamic laps (PID driver) and the quasi-dynamic method, standing start, against the paper's Table 1",
+        r.course
+    );
+    let mut t = Table::new();
+    t.load_preset(UTF8_FULL_CONDENSED);
+    t.set_header(vec![
+        "target\nkm/h",
+        "quasi W/O steer\nkm/h | L/100km",
+        "quasi with steer\nkm/h | L/100km",
+        "dynamic\nkm/h | L/100km",
+        "dynamic\nxtrack max m",
+        "paper W/O\nkm/h | L/100km",
+        "paper with\nkm/h | L/100km",
+        "steer Δ %\nquasi | paper",
+        "dyn vs quasi\n%",
+        "quasi vs paper\n%",
+    ]);
+    let pair = |a: f64, b: f64| format!("{a:.1} | {b:.1}");
+    for row in &r.rows {
+        let p = row.paper.as_ref();
+        t.add_row(vec![
+            format!("{:.0}", row.target_kph),
+            pair(
+                row.quasi_no_steer.avg_speed_kph,
+                row.quasi_no_steer.fuel_l_per_100km,
+            ),
+            pair(
+                row.quasi_steer.avg_speed_kph,
+                row.quasi_steer.fuel_l_per_100km,
+            ),
+            pair(row.dynamic.avg_speed_kph, row.dynamic.fuel_l_per_100km),
+            format!("{:.2}", row.dynamic.cross_track_max_m),
+            p.map(|p| pair(p.no_steer.avg_speed_kph, p.no_steer.fuel_l_per_100km))
+                .unwrap_or_else(|| "-".into()),
+            p.map(|p| pair(p.steer.avg_speed_kph, p.steer.fuel_l_per_100km))
+                .unwrap_or_else(|| "-".into()),
+            format!(
+                "{:.1} | {}",
+                row.quasi_steer_delta_pct,
+                p.map(|p| format!("{:.1}", p.steer_delta_pct))
+                    .unwrap_or_else(|| "-".into())
+            ),
+            format!("{:+.1}", row.dynamic_vs_quasi_pct),
+            row.quasi_vs_paper_pct
+                .map(|x| format!("{x:+.1}"))
+                .unwrap_or_else(|| "-".into()),
+        ]);
+    }
+    println!("{t}");
+    println!("Where the fuel went on each dynamic lap, L (share of the indicated work; idle = burnt at closed throttle):");
+    let mut b = Table::new();
+    b.load_preset(UTF8_FULL_CONDENSED);
+    b.set_header(vec![
+        "target km/h",
+        "rolling",
+        "grade",
+        "aero",
+        "steering",
+        "transmission",
+        "braking",
+        "accessories",
+        "engine friction",
+        "kinetic",
+        "total",
+        "idle",
+    ]);
+    for row in &r.rows {
+        let f = &row.dynamic.breakdown;
+        b.add_row(
+            [
+                row.target_kph,
+                f.rolling_l,
+                f.grade_l,
+                f.aero_l,
+                f.steering_l,
+                f.transmission_l,
+                f.braking_l,
+                f.accessories_l,
+                f.engine_friction_l,
+                f.kinetic_l,
+                row.dynamic.fuel_l,
+                f.idle_l,
+            ]
+            .iter()
+            .enumerate()
+            .map(|(i, x)| {
+                if i == 0 {
+                    format!("{x:.0}")
+                } else {
+                    format!("{x:.3}")
+                }
+            })
+            .collect::<Vec<_>>(),
+        );
+    }
+    println!("{b}");
+    let tm = &r.timing;
+    println!(
+        "wall {:.2} s: quasi {:.2} s (tables {:.2} s), dynamic laps {:.2} s on {} threads (serial {:.2} s, parallel efficiency {:.0} %)",
+        tm.wall_time_s, tm.quasi_s, tm.quasi_tables_s, tm.dynamic_s, tm.threads, tm.dynamic_serial_s, 100.0 * tm.parallel_efficiency
+    );
+    for w in &r.written {
+        println!("written: {w}");
+    }
+}
