@@ -302,8 +302,11 @@ impl RerunRecorder {
             Target::File(_) | Target::Memory(_) => rec.flush_blocking(),
             Target::Viewer(_) => rec.flush_with_timeout(VIEWER_FLUSH_TIMEOUT),
         };
-        // Dropping the file sink finishes the file (footer with the chunk manifest).
-        rec.disconnect();
+        // Dropping the file sink finishes the file (footer with the chunk manifest). A memory
+        // sink must stay: disconnecting drains its messages into the replacement sink.
+        if !matches!(self.target, Target::Memory(_)) {
+            rec.disconnect();
+        }
         drop(rec);
         if let Err(e) = flushed {
             first_error.get_or_insert(self.target.write_error(e.to_string()));

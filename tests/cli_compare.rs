@@ -1,0 +1,126 @@
+//! `tracksim quasi` and `tracksim compare` from the command line: the JSON contract of the
+//! issue, the recording with every lap, the plots, and clear errors.
+
+use std::process::Command;
+
+fn tracksim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_tracksim"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = tracksim(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+#[test]
+fn quasi_json_has_table1_rows() {
+    let v = json(&["quasi", "--speeds", "15,45", "--json"]);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    for r in rows {
+        for side in ["no_steer", "steer"] {
+            assert!(r[side]["avg_speed_kph"].as_f64().unwrap() > 0.0);
+            assert!(r[side]["fuel_l_per_100km"].as_f64().unwrap() > 0.0);
+        }
+        let d = r["steer_delta_pct"].as_f64().unwrap();
+        let ratio = r["steer"]["fuel_l_per_100km"].as_f64().unwrap()
+            / r["no_steer"]["fuel_l_per_100km"].as_f64().unwrap();
+        assert!((d - 100.0 * (ratio - 1.0)).abs() < 1e-9);
+        assert!(r["target_kph"].as_f64().unwrap() >= 15.0);
+    }
+    // the quasi tables come from the steady solver in well under a second
+    assert!(v["tables"]["build_s"].as_f64().unwrap() < 10.0);
+}
+
+#[test]
+fn compare_json_rrd_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("laps.rrd");
+    let plots = dir.path().join("plots");
+    let v = json(&[
+        "compare",
+        "--speeds",
+        "20,40",
+        "--rrd",
+        rrd.to_str().unwrap(),
+        "--plots",
+        plots.to_str().unwrap(),
+        "--json",
+    ]);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    for r in rows {
+        for m in ["quasi_no_steer", "quasi_steer", "dynamic"] {
+            assert!(r[m]["avg_speed_kph"].as_f64().unwrap() > 0.0, "{m}");
+            assert!(r[m]["fuel_l_per_100km"].as_f64().unwrap() > 0.0, "{m}");
+        }
+        assert!(r["dynamic"]["cross_track_max_m"].as_f64().unwrap() < 1.0);
+        assert!(r["dynamic"]["completed"].as_bool().unwrap());
+        assert!(
+            r["paper"]["steer"]["fuel_l_per_100km"].as_f64().is_some(),
+            "Table 1 has 20 and 40 km/h"
+        );
+        // the breakdown adds up to the lap's fuel (to the audit's closure)
+        let b = &r["dynamic"]["breakdown"];
+        let sum: f64 = [
+            "rolling_l",
+            "grade_l",
+            "aero_l",
+            "steering_l",
+            "transmission_l",
+            "braking_l",
+            "accessories_l",
+            "engine_friction_l",
+            "kinetic_l",
+        ]
+        .iter()
+        .map(|k| b[*k].as_f64().unwrap())
+        .sum();
+        let fuel = r["dynamic"]["fuel_l"].as_f64().unwrap();
+        assert!((sum / fuel - 1.0).abs() < 5e-3, "{sum} vs {fuel}");
+        assert!(b["steering_l"].as_f64().unwrap() > 0.0);
+    }
+    let meta = std::fs::metadata(&rrd).unwrap();
+    assert!(meta.len() > 10_000, "{}", meta.len());
+    for f in [
+        "fuel_economy.png",
+        "steering_delta.png",
+        "speed_along_course.png",
+    ] {
+        let bytes = std::fs::read(plots.join(f)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{f}");
+    }
+    let eff = v["timing"]["parallel_efficiency"].as_f64().unwrap();
+    assert!(eff > 0.0 && eff <= 1.5, "{eff}");
+}
+
+#[test]
+fn bad_speeds_and_folders_are_named() {
+    let out = tracksim(&["compare", "--speeds", "20,fast"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`fast` is not a positive speed"));
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let out = tracksim(&[
+        "compare",
+        "--speeds",
+        "20",
+        "--plots",
+        file.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("a-file"), "{err}");
+    let out = tracksim(&["quasi", "--course", "/no/such/course.toml"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/course.toml"));
+}

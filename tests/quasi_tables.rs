@@ -1,0 +1,227 @@
+//! The quasi-dynamic tables and laps: agreement with the dynamic model at steady state, the
+//! coarse throttle scan against the fine one, interpolation against exact points, and the
+//! lap calculation's limits and bookkeeping.
+
+use drivers::{Controls, Pid, PidGains};
+use tracksim::course::Course;
+use tracksim::quasi::axis::Axis;
+use tracksim::quasi::{
+    quasi_table, Limit, QuasiModel, Recovery, Start, SteadyTables, TableAxes, TableResolution,
+};
+use tracksim::sim::plant::Ground;
+use tracksim::sim::run::Simulation;
+use tracksim::sim::steady::{steady_point, steady_point_scan, QUASI_THROTTLE_SCAN};
+use tracksim::units::kph_to_mps;
+use tracksim::vehicle::model::Vehicle;
+use tracksim::vehicle::resistance::Grade;
+
+/// PI gains (throttle per m/s, per m) of the test's speed holder: slow and safe; the steady
+/// average is what matters, not the transient.
+const HOLD: PidGains = PidGains {
+    kp: 0.15,
+    ki: 0.03,
+    kd: 0.0,
+};
+
+/// Fuel rate (L/h) of the dynamic model held at `kph` on `grade` by a PI throttle loop, averaged
+/// over the last 15 s of a 90 s run.
+fn dynamic_fuel_lph(v: &Vehicle, kph: f64, grade: f64) -> (f64, f64) {
+    let surface = v.surface(&v.default_surface).unwrap();
+    let ground = Ground {
+        grade: Grade::from_fraction(grade),
+        surface,
+    };
+    let dt = 2e-3;
+    let mut sim = Simulation::new(v, dt);
+    let mut pid = Pid::new(HOLD, 0.0, 1.0);
+    let mut c = Controls::default();
+    let (mut fuel, mut speed, mut n) = (0.0, 0.0, 0usize);
+    let lph = 3600.0 / v.engine.fuel_density_kg_per_l();
+    let mut k = 0usize;
+    while sim.state.t < 90.0 {
+        if k % 5 == 0 {
+            c.throttle = pid.update(kph_to_mps(kph), sim.observation(None).speed_mps, 5.0 * dt);
+        }
+        k += 1;
+        let s = sim.step(c, ground).unwrap();
+        if sim.state.t > 75.0 {
+            fuel += s.fuel_kgps * lph;
+            speed += s.speed_mps * 3.6;
+            n += 1;
+        }
+    }
+    (fuel / n as f64, speed / n as f64)
+}
+
+#[test]
+fn steady_tables_agree_with_the_dynamic_model_at_steady_state_within_one_percent() {
+    let v = Vehicle::bradley().unwrap();
+    let surface = v.surface(&v.default_surface).unwrap();
+    // grid nodes, so the table entry is the steady solve itself
+    let axes = TableAxes {
+        speed_mps: Axis::new(kph_to_mps(20.0), kph_to_mps(30.0), 2),
+        grade: Axis::new(0.0, 0.04, 2),
+        curvature_per_m: Axis::new(0.0, 0.0, 1),
+    };
+    let t = SteadyTables::build(&v, &surface, axes, 2);
+    for (kph, g) in [(20.0, 0.0), (30.0, 0.0), (20.0, 0.04), (30.0, 0.04)] {
+        let (table, _) = t.fuel_lph(&v, kph_to_mps(kph), g, 0.0).unwrap();
+        let (dynamic, held) = dynamic_fuel_lph(&v, kph, g);
+        assert!(
+            (held - kph).abs() < 0.05,
+            "the PI loop held {held} km/h for {kph}"
+        );
+        let err = table / dynamic - 1.0;
+        assert!(
+            err.abs() < 0.01,
+            "{kph} km/h, grade {g}: table {table:.3} L/h vs dynamic {dynamic:.3} L/h ({:.2} %)",
+            100.0 * err
+        );
+    }
+}
+
+#[test]
+fn the_coarse_throttle_scan_finds_the_same_points_as_the_fine_one() {
+    let v = Vehicle::bradley().unwrap();
+    let surface = v.surface(&v.default_surface).unwrap();
+    for &(kph, g, r) in &[
+        (10.0, 0.0, f64::INFINITY),
+        (25.0, 0.05, 60.0),
+        (40.0, -0.03, 100.0),
+        (15.0, 0.1, 30.0),
+        (45.0, 0.0, f64::INFINITY),
+    ] {
+        let fine = steady_point(&v, kph_to_mps(kph), g, r, &surface);
+        let coarse = steady_point_scan(&v, kph_to_mps(kph), g, r, &surface, QUASI_THROTTLE_SCAN);
+        assert_eq!(fine.feasible, coarse.feasible, "{kph} km/h {g} {r}");
+        if fine.feasible {
+            assert!(
+                (fine.fuel_rate_lph - coarse.fuel_rate_lph).abs() < 1e-6 * fine.fuel_rate_lph,
+                "{kph} km/h: {} vs {}",
+                fine.fuel_rate_lph,
+                coarse.fuel_rate_lph
+            );
+        }
+    }
+}
+
+#[test]
+fn interpolated_fuel_is_within_one_percent_of_exact_points_between_nodes() {
+    let v = Vehicle::bradley().unwrap();
+    let surface = v.surface(&v.default_surface).unwrap();
+    let axes = TableAxes::covering(
+        kph_to_mps(40.0),
+        -0.05,
+        0.05,
+        1.0 / 40.0,
+        &TableResolution::default(),
+    );
+    let t = SteadyTables::build(&v, &surface, axes, 2);
+    let mut checked = 0;
+    for &(kph, g, k) in &[
+        (17.3, 0.013, 0.0),
+        (23.9, -0.021, 0.011),
+        (31.7, 0.032, 0.007),
+        (36.1, 0.004, 0.019),
+    ] {
+        let exact = steady_point_scan(
+            &v,
+            kph_to_mps(kph),
+            g,
+            1.0 / k,
+            &surface,
+            QUASI_THROTTLE_SCAN,
+        );
+        if !exact.feasible {
+            continue;
+        }
+        let (interp, from_table) = t.fuel_lph(&v, kph_to_mps(kph), g, k).unwrap();
+        if from_table {
+            checked += 1;
+            let err = interp / exact.fuel_rate_lph - 1.0;
+            assert!(
+                err.abs() < 0.01,
+                "{kph} km/h {g} 1/{:.0} m: {interp:.3} vs {:.3} ({:.2} %)",
+                1.0 / k,
+                exact.fuel_rate_lph,
+                100.0 * err
+            );
+        }
+    }
+    assert!(checked >= 3, "only {checked} interior points checked");
+}
+
+#[test]
+fn recovery_acceleration_falls_with_speed_and_grade() {
+    let v = Vehicle::bradley().unwrap();
+    let surface = v.surface(&v.default_surface).unwrap();
+    let r = Recovery::build(&v, &surface, Axis::new(0.0, 0.1, 2), 15.0, 2).unwrap();
+    let a = |kph: f64, g: f64| r.accel_mps2(kph_to_mps(kph), g);
+    assert!(a(0.0, 0.0) > 0.5, "from rest: {}", a(0.0, 0.0));
+    assert!(
+        a(40.0, 0.0) < a(20.0, 0.0),
+        "{} {}",
+        a(40.0, 0.0),
+        a(20.0, 0.0)
+    );
+    // The grade costs acceleration, but at 10 km/h less than g sin(theta) m / m_eff (~0.8 m/s²):
+    // there the level-road acceleration is set by the ratio controller's rate (the engine has
+    // power to spare), not by power, so part of the grade is absorbed by the spare power.
+    assert!(
+        a(10.0, 0.1) < a(10.0, 0.0) - 0.1,
+        "{} {}",
+        a(10.0, 0.1),
+        a(10.0, 0.0)
+    );
+    assert!(
+        a(30.0, 0.1) < a(30.0, 0.0) - 0.5,
+        "power-limited at 30 km/h: {} {}",
+        a(30.0, 0.1),
+        a(30.0, 0.0)
+    );
+    // the terminal speed on 10 % matches the steady speed on grade (performance: ~31 km/h)
+    let top10 = r.terminal_mps()[1] * 3.6;
+    assert!(top10 > 20.0 && top10 < 40.0, "{top10}");
+}
+
+#[test]
+fn quasi_laps_never_exceed_the_target_and_account_for_every_metre() {
+    let v = Vehicle::bradley().unwrap();
+    let surface = v.surface(&v.default_surface).unwrap();
+    let course = Course::builtin("munson").unwrap();
+    let m = QuasiModel::build(
+        &v,
+        &surface,
+        &course,
+        kph_to_mps(30.0),
+        &TableResolution::default(),
+        2,
+    )
+    .unwrap();
+    let t = quasi_table(&m, &course, &[20.0, 30.0], Start::Standing).unwrap();
+    for row in &t.rows {
+        for lap in &row.laps {
+            let vmax = lap.profile.iter().map(|p| p.speed_mps).fold(0.0, f64::max);
+            assert!(vmax <= kph_to_mps(row.target_kph) + 1e-9, "{vmax}");
+            let s = lap.limits;
+            let total = s.target_m + s.grade_m + s.turn_m + s.recovery_m;
+            assert!(
+                (total - lap.distance_m).abs() < 1e-6,
+                "{total} vs {}",
+                lap.distance_m
+            );
+            assert!(s.recovery_m > 0.0, "a standing start recovers from rest");
+            assert_eq!(lap.profile[0].speed_mps, 0.0);
+            assert!(lap.avg_speed_kph < row.target_kph);
+        }
+        // without steering no metre is turn-limited, and steering never makes the lap cheaper
+        assert_eq!(row.laps[0].limits.turn_m, 0.0);
+        assert!(row.steer_delta_pct > 0.0, "{}", row.steer_delta_pct);
+    }
+    // a flying lap starts at speed, so it is faster than a standing one
+    let fly = m
+        .lap(&course, kph_to_mps(30.0), false, Start::Flying)
+        .unwrap();
+    assert!(fly.avg_speed_kph > t.rows[1].no_steer.avg_speed_kph);
+    assert!(fly.profile.iter().any(|p| p.limit == Limit::Target));
+}
