@@ -65,7 +65,7 @@ fn steady_tables_agree_with_the_dynamic_model_at_steady_state_within_one_percent
     };
     let t = SteadyTables::build(&v, &surface, axes, 2);
     for (kph, g) in [(20.0, 0.0), (30.0, 0.0), (20.0, 0.04), (30.0, 0.04)] {
-        let (table, _) = t.fuel_lph(&v, kph_to_mps(kph), g, 0.0).unwrap();
+        let (table, _, _) = t.fuel_lph(&v, kph_to_mps(kph), g, 0.0).unwrap();
         let (dynamic, held) = dynamic_fuel_lph(&v, kph, g);
         assert!(
             (held - kph).abs() < 0.05,
@@ -135,7 +135,7 @@ fn interpolated_fuel_is_within_one_percent_of_exact_points_between_nodes() {
         if !exact.feasible {
             continue;
         }
-        let (interp, from_table) = t.fuel_lph(&v, kph_to_mps(kph), g, k).unwrap();
+        let (interp, _, from_table) = t.fuel_lph(&v, kph_to_mps(kph), g, k).unwrap();
         if from_table {
             checked += 1;
             let err = interp / exact.fuel_rate_lph - 1.0;

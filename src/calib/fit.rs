@@ -17,7 +17,7 @@
 use serde::Serialize;
 
 use super::params::{
-    Doc, FileKind, Param, ACCESSORY_W, CRR0_PCT, GRADE_SCALE, PARAMS, RADIUS_SCALE,
+    Doc, FileKind, Param, FUEL_BLOCK, GRADE_SCALE, N_PARAMS, PARAMS, RADIUS_SCALE,
 };
 use crate::course::Course;
 use crate::quasi::paper::PaperRow;
@@ -30,7 +30,9 @@ const SCAN_POINTS: usize = 15;
 /// Golden-section steps after the scan (the bracket shrinks by 0.618 each).
 const GOLDEN_STEPS: usize = 14;
 /// Gauss-Newton iterations of the fuel block.
-const GN_STEPS: usize = 4;
+const GN_STEPS: usize = 6;
+/// Step halvings of the fuel block's line search.
+const LINE_SEARCH_HALVINGS: usize = 6;
 /// Relative finite-difference step of the fuel block.
 const FD_REL: f64 = 0.02;
 /// Block rounds.
@@ -49,7 +51,7 @@ pub struct Inputs {
 #[derive(Debug, Clone, Serialize)]
 pub struct Evaluation {
     /// Parameter values, in [`PARAMS`] order.
-    pub values: [f64; 4],
+    pub values: [f64; N_PARAMS],
     /// Quasi rows at the paper's targets.
     pub rows: Vec<QuasiRow>,
 }
@@ -92,25 +94,24 @@ impl<'a> Model<'a> {
     }
 
     /// The inputs' current values of the parameters.
-    pub fn initial(&self) -> Result<[f64; 4], FitError> {
+    pub fn initial(&self) -> Result<[f64; N_PARAMS], FitError> {
         let vd = Doc::parse(&self.inputs.vehicle.0, &self.inputs.vehicle.1)?;
         let cd = Doc::parse(&self.inputs.course.0, &self.inputs.course.1)?;
         let get = |p: &Param| match p.file {
             FileKind::Vehicle => vd.get(p.key, f64::NAN),
             FileKind::Course => cd.get(p.key, 1.0),
         };
-        Ok([
-            get(&PARAMS[0])?,
-            get(&PARAMS[1])?,
-            get(&PARAMS[2])?,
-            get(&PARAMS[3])?,
-        ])
+        let mut out = [0.0; N_PARAMS];
+        for (o, p) in out.iter_mut().zip(&PARAMS) {
+            *o = get(p)?;
+        }
+        Ok(out)
     }
 
     /// The vehicle and course texts with `values` written in (with `comment`s if given).
     pub fn texts(
         &self,
-        values: &[f64; 4],
+        values: &[f64; N_PARAMS],
         comment: Option<&dyn Fn(&Param) -> String>,
     ) -> Result<(String, String), FitError> {
         let mut vd = Doc::parse(&self.inputs.vehicle.0, &self.inputs.vehicle.1)?;
@@ -126,7 +127,7 @@ impl<'a> Model<'a> {
     }
 
     /// Runs the quasi laps at the paper's targets with `values`.
-    pub fn evaluate(&mut self, values: &[f64; 4]) -> Result<Evaluation, FitError> {
+    pub fn evaluate(&mut self, values: &[f64; N_PARAMS]) -> Result<Evaluation, FitError> {
         self.evaluations += 1;
         let (vt, ct) = self.texts(values, None)?;
         let v = Vehicle::load(&self.inputs.vehicle.0, &vt)
@@ -190,6 +191,16 @@ fn sse(e: &[f64]) -> f64 {
     e.iter().map(|x| x * x).sum()
 }
 
+/// W/O-steer fuel errors at `x`, `None` where the course cannot be driven at these values.
+fn fuel_errors(model: &mut Model<'_>, x: &[f64; N_PARAMS]) -> Result<Option<Vec<f64>>, FitError> {
+    let paper = model.paper;
+    match model.evaluate(x) {
+        Ok(e) => Ok(Some(column_errors(&e.rows, paper, Column::NoSteerFuel))),
+        Err(FitError::Quasi(_)) | Err(FitError::Course(_)) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
 /// Minimises `f` over `[lo, hi]`: scan, then golden section around the best scan point.
 fn minimise_1d(
     lo: f64,
@@ -229,30 +240,22 @@ fn minimise_1d(
     Ok(if y <= best.1 { x } else { best.0 })
 }
 
-/// Solves the 2x2 normal equations `J^T J dx = -J^T r`.
-fn gauss_newton_step(j: &[[f64; 2]], r: &[f64]) -> Option<[f64; 2]> {
-    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for (row, &ri) in j.iter().zip(r) {
-        a11 += row[0] * row[0];
-        a12 += row[0] * row[1];
-        a22 += row[1] * row[1];
-        b1 -= row[0] * ri;
-        b2 -= row[1] * ri;
-    }
-    let det = a11 * a22 - a12 * a12;
-    if det.abs() <= f64::EPSILON * (a11 * a22).abs() {
-        return None;
-    }
-    Some([(b1 * a22 - b2 * a12) / det, (a11 * b2 - a12 * b1) / det])
+/// Solves the normal equations `J^T J dx = -J^T r` (columns of `j` are the parameters).
+fn gauss_newton_step(
+    j: &nalgebra::DMatrix<f64>,
+    r: &nalgebra::DVector<f64>,
+) -> Option<nalgebra::DVector<f64>> {
+    let jt = j.transpose();
+    (&jt * j).lu().solve(&(-(&jt * r)))
 }
 
 /// The fitted values and the final evaluation.
 #[derive(Debug, Clone, Serialize)]
 pub struct FitResult {
     /// Values before the fit.
-    pub initial: [f64; 4],
+    pub initial: [f64; N_PARAMS],
     /// Fitted values.
-    pub fitted: [f64; 4],
+    pub fitted: [f64; N_PARAMS],
     /// Evaluation at the fitted values.
     pub evaluation: Evaluation,
     /// Model evaluations run.
@@ -285,23 +288,72 @@ pub fn fit(model: &mut Model<'_>) -> Result<FitResult, FitError> {
                 }
             })?;
         }
+        let nf = N_PARAMS - FUEL_BLOCK;
         for _ in 0..GN_STEPS {
-            let r = column_errors(&model.evaluate(&x)?.rows, paper, Column::NoSteerFuel);
-            let mut jac = vec![[0.0; 2]; r.len()];
-            for (k, (i, p)) in [(2, ACCESSORY_W), (3, CRR0_PCT)].into_iter().enumerate() {
-                let h = FD_REL * (p.bounds[1] - p.bounds[0]);
-                let mut y = x;
-                y[i] += h;
-                let rp = column_errors(&model.evaluate(&y)?.rows, paper, Column::NoSteerFuel);
-                for (row, (a, b)) in jac.iter_mut().zip(rp.iter().zip(&r)) {
-                    row[k] = (a - b) / h;
-                }
-            }
-            let Some(dx) = gauss_newton_step(&jac, &r) else {
+            let Some(r) = fuel_errors(model, &x)? else {
                 break;
             };
-            x[2] = clamp(&ACCESSORY_W, x[2] + dx[0]);
-            x[3] = clamp(&CRR0_PCT, x[3] + dx[1]);
+            let mut jac = nalgebra::DMatrix::zeros(r.len(), nf);
+            for k in 0..nf {
+                let p = &PARAMS[FUEL_BLOCK + k];
+                let mut h = FD_REL * (p.bounds[1] - p.bounds[0]);
+                if x[FUEL_BLOCK + k] + h > p.bounds[1] {
+                    h = -h; // probe inside the bounds
+                }
+                let mut y = x;
+                y[FUEL_BLOCK + k] += h;
+                let Some(rp) = fuel_errors(model, &y)? else {
+                    continue;
+                };
+                for (i, (a, b)) in rp.iter().zip(&r).enumerate() {
+                    jac[(i, k)] = (a - b) / h;
+                }
+            }
+            let rv = nalgebra::DVector::from_vec(r.clone());
+            let Some(mut dx) = gauss_newton_step(&jac, &rv) else {
+                break;
+            };
+            // Active set: a parameter the step pushes past a bound is held there and the step
+            // re-solved for the others (a clamped Gauss-Newton step is not a least-squares step).
+            let held: Vec<usize> = (0..nf)
+                .filter(|&k| {
+                    let p = &PARAMS[FUEL_BLOCK + k];
+                    let y = x[FUEL_BLOCK + k] + dx[k];
+                    y < p.bounds[0] || y > p.bounds[1]
+                })
+                .collect();
+            if !held.is_empty() && held.len() < nf {
+                let free: Vec<usize> = (0..nf).filter(|k| !held.contains(k)).collect();
+                let mut r_held = rv.clone();
+                for &k in &held {
+                    let p = &PARAMS[FUEL_BLOCK + k];
+                    let to = clamp(p, x[FUEL_BLOCK + k] + dx[k]) - x[FUEL_BLOCK + k];
+                    r_held += jac.column(k) * to;
+                    dx[k] = to;
+                }
+                let jf = jac.select_columns(free.iter());
+                if let Some(df) = gauss_newton_step(&jf, &r_held) {
+                    for (i, &k) in free.iter().enumerate() {
+                        dx[k] = df[i];
+                    }
+                }
+            }
+            // halve the step until it is drivable and no worse (a damped Gauss-Newton)
+            let mut scale = 1.0;
+            for _ in 0..LINE_SEARCH_HALVINGS {
+                let mut y = x;
+                for k in 0..nf {
+                    let p = &PARAMS[FUEL_BLOCK + k];
+                    y[FUEL_BLOCK + k] = clamp(p, x[FUEL_BLOCK + k] + scale * dx[k]);
+                }
+                if let Some(ry) = fuel_errors(model, &y)? {
+                    if sse(&ry) <= sse(&r) {
+                        x = y;
+                        break;
+                    }
+                }
+                scale *= 0.5;
+            }
         }
     }
     let evaluation = model.evaluate(&x)?;
@@ -326,12 +378,9 @@ mod tests {
     #[test]
     fn gauss_newton_solves_a_linear_problem_in_one_step() {
         // r = J x - y with x* = (2, -1)
-        let j = [[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
-        let x_star = [2.0, -1.0];
-        let r: Vec<f64> = j
-            .iter()
-            .map(|row| -(row[0] * x_star[0] + row[1] * x_star[1]))
-            .collect();
+        let j = nalgebra::DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        let x_star = nalgebra::DVector::from_vec(vec![2.0, -1.0]);
+        let r = -(&j * &x_star);
         let dx = gauss_newton_step(&j, &r).unwrap();
         assert!(
             (dx[0] - 2.0).abs() < 1e-12 && (dx[1] + 1.0).abs() < 1e-12,

@@ -65,8 +65,21 @@ pub const CRR0_PCT: Param = Param {
     against: "Table 1 W/O-steer fuel, 15-50 km/h, jointly with engine.accessories.constant_power_w",
 };
 
-/// All calibrated parameters in fit order.
-pub const PARAMS: [Param; 4] = [GRADE_SCALE, RADIUS_SCALE, ACCESSORY_W, CRR0_PCT];
+/// Speed-dependent rolling resistance, %/(km/h).
+pub const CRR_SLOPE: Param = Param {
+    name: "c_rr_slope_pct_per_kph",
+    file: FileKind::Vehicle,
+    key: "resistance.c_rr_slope_pct_per_kph",
+    bounds: [0.0, 0.06],
+    against: "Table 1 W/O-steer fuel, 15-50 km/h, jointly with the accessory load and c_rr0_pct",
+};
+
+/// All calibrated parameters in fit order: two course scales, then the fuel block.
+pub const PARAMS: [Param; N_PARAMS] = [GRADE_SCALE, RADIUS_SCALE, ACCESSORY_W, CRR0_PCT, CRR_SLOPE];
+/// Number of calibrated parameters.
+pub const N_PARAMS: usize = 5;
+/// Index of the first fuel-block parameter in [`PARAMS`].
+pub const FUEL_BLOCK: usize = 2;
 
 /// Errors of reading or writing a parameter.
 #[derive(Debug, thiserror::Error)]

@@ -247,7 +247,7 @@ impl QuasiModel<'_> {
                 (v_acc, Limit::Recovery, dt, rate)
             } else {
                 let k = kappa(i + 1);
-                let (rate, from_table) = self
+                let (rate, c, from_table) = self
                     .tables
                     .fuel_lph(self.vehicle, c, g[i + 1], k)
                     .ok_or_else(|| QuasiError::NoSteadyPoint {

@@ -22,10 +22,11 @@ const SPEED_BISECTION_STEPS: usize = 24;
 const SPEED_SEARCH_MAX_MPS: f64 = 25.0;
 /// Lowest speed counted as moving, m/s.
 const SPEED_SEARCH_MIN_MPS: f64 = 0.1;
-/// Relative speed step of the fallback when an exact point sits just beyond a cap.
-const EDGE_BACKOFF: f64 = 0.995;
-/// Fallback attempts (0.995^40 = 0.82: far more than interpolation of the caps can be off).
-const EDGE_BACKOFF_TRIES: usize = 40;
+/// Relative speed step of the fallback when an exact point sits beyond a cap.
+const EDGE_BACKOFF: f64 = 0.98;
+/// Fallback attempts (0.98^35 = 0.49: the caps come from level turns and straight grades, so a
+/// turn on a grade can sit well beyond them).
+const EDGE_BACKOFF_TRIES: usize = 35;
 
 /// The table axes: speed (m/s), grade (rise/run), |curvature| (1/m).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -239,18 +240,25 @@ impl SteadyTables {
         &self.speed_in_turn_mps
     }
 
-    /// Steady fuel rate at `(speed, grade, |k|)`, L/h, and whether it came from the table
-    /// (`true`) or from an exact solve. Near a cap a table corner can be infeasible; then the
-    /// point is solved exactly, backing the speed off by 0.5 % steps if it sits just beyond the
-    /// cap. `None` if no nearby speed can be held.
-    pub fn fuel_lph(&self, v: &Vehicle, speed: f64, grade: f64, k: f64) -> Option<(f64, bool)> {
+    /// Steady fuel rate at `(speed, grade, |k|)`, L/h, the speed it holds (m/s) and whether it
+    /// came from the table (`true`) or from an exact solve. Near a cap a table corner can be
+    /// infeasible, and the caps (level turns, straight grades) do not know a turn on a grade;
+    /// then the point is solved exactly, backing the speed off in 2 % steps until it can be
+    /// held. `None` if not even half the speed can be held.
+    pub fn fuel_lph(
+        &self,
+        v: &Vehicle,
+        speed: f64,
+        grade: f64,
+        k: f64,
+    ) -> Option<(f64, f64, bool)> {
         let ax = [
             &self.axes.speed_mps,
             &self.axes.grade,
             &self.axes.curvature_per_m,
         ];
         if let Some(f) = trilinear(&self.fuel_lph, ax, [speed, grade, k.abs()]) {
-            return Some((f, true));
+            return Some((f, speed, true));
         }
         let mut s = speed;
         for _ in 0..EDGE_BACKOFF_TRIES {
@@ -263,7 +271,7 @@ impl SteadyTables {
                 QUASI_THROTTLE_SCAN,
             );
             if p.feasible {
-                return Some((p.fuel_rate_lph, false));
+                return Some((p.fuel_rate_lph, s, false));
             }
             s *= EDGE_BACKOFF;
         }
