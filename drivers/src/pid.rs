@@ -54,6 +54,28 @@ pub enum TuningRule {
 }
 
 impl TuningRule {
+    /// Every rule, in the order of [`TuningRule::name`]s listed in errors and help.
+    pub const ALL: [TuningRule; 3] = [
+        TuningRule::Pessen,
+        TuningRule::SomeOvershoot,
+        TuningRule::NoOvershoot,
+    ];
+
+    /// The rule's name in driver files and on the command line: `pessen`, `some-overshoot`,
+    /// `no-overshoot`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TuningRule::Pessen => "pessen",
+            TuningRule::SomeOvershoot => "some-overshoot",
+            TuningRule::NoOvershoot => "no-overshoot",
+        }
+    }
+
+    /// The rule called `name` (see [`TuningRule::name`]), if there is one.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|r| r.name() == name)
+    }
+
     /// The gains for ultimate gain `ku` and period `tu` (s).
     pub fn gains(self, ku: f64, tu: f64) -> PidGains {
         match self {
@@ -146,6 +168,14 @@ mod tests {
         // Ti = Kp/Ki = 0.4 Tu, Td = Kd/Kp = 0.15 Tu
         assert!((g.kp / g.ki - 1.6).abs() < 1e-12);
         assert!((g.kd / g.kp - 0.6).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rule_names_round_trip() {
+        for r in TuningRule::ALL {
+            assert_eq!(TuningRule::from_name(r.name()), Some(r));
+        }
+        assert_eq!(TuningRule::from_name("ziegler"), None);
     }
 
     #[test]

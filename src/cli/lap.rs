@@ -7,6 +7,7 @@ use clap::{Args, ValueEnum};
 use super::record_run::{RecordTarget, RunRecorder};
 use super::{print_json, VehicleSource};
 use crate::course::{Course, Direction};
+use crate::sim::driver_file::DriverFile;
 use crate::sim::lap::{run_lap, LapOptions, LapReport};
 use crate::vehicle::model::Vehicle;
 
@@ -41,9 +42,21 @@ pub struct LapArgs {
     /// Recording rate, Hz.
     #[arg(long, default_value_t = crate::record::DEFAULT_RECORD_RATE_HZ, value_name = "HZ")]
     pub record_hz: f64,
+    /// Driver file (TOML): lateral and speed-planning parameters and the speed-loop gain
+    /// schedule. Default: the embedded drivers/pid-follower.toml.
+    #[arg(long, value_name = "FILE")]
+    pub driver: Option<PathBuf>,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The embedded driver file or the named one, validated.
+pub fn load_driver(path: Option<&std::path::Path>) -> anyhow::Result<DriverFile> {
+    Ok(match path {
+        None => DriverFile::embedded().clone(),
+        Some(p) => DriverFile::load(p)?,
+    })
 }
 
 /// Loads a built-in or file course.
@@ -77,6 +90,7 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
     }
     let opts = LapOptions {
         laps: args.laps,
+        driver: std::sync::Arc::new(load_driver(args.driver.as_deref())?),
         ..LapOptions::default()
     };
     let geometry: Vec<[f64; 3]> = (0..course.sample_count())

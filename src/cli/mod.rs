@@ -8,6 +8,7 @@ mod maneuver;
 mod performance;
 pub mod record_run;
 mod transmission;
+mod tune;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -54,6 +55,10 @@ pub enum Command {
     /// centreline at a target speed (km/h). Reports completion, lap time (s), average speed
     /// (km/h), fuel (L, L/100 km) and cross-track error (m).
     Lap(lap::LapArgs),
+    /// Measures the speed loop by relay feedback at each target speed (km/h) and writes the
+    /// driver file with the gain schedule (Ku, Tu, bias throttle) and the tuning rule; every
+    /// other parameter is copied from the input driver file.
+    Tune(tune::TuneArgs),
 }
 
 /// Parses the command line, runs the command and maps errors to exit status 1.
@@ -76,6 +81,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Maneuver(args)) => maneuver::run(&vehicle, &args),
         Some(Command::Steady(args)) => performance::run_steady(&vehicle, &args),
         Some(Command::Lap(args)) => lap::run(&vehicle, &args),
+        Some(Command::Tune(args)) => tune::run(&vehicle, &args),
         Some(Command::Performance(args)) => performance::run_performance(&vehicle, &args),
         None => {
             // The main job (dynamic-versus-quasi comparison) arrives with the quasi-dynamic

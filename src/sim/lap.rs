@@ -1,23 +1,24 @@
 //! Dynamic laps: the PID path follower drives the fully dynamic model around a course.
 
-use drivers::{
-    Driver, DriverTelemetry, FollowerParams, PathFollower, PathPreview, PidGains, Pose, TuningRule,
-};
+use std::sync::Arc;
+
+use drivers::{Driver, DriverTelemetry, PathFollower, PathPreview, PidGains, Pose};
 use serde::Serialize;
 
 use super::audit::EnergyAudit;
+use super::driver_file::DriverFile;
 use super::maneuver::{driver_steps, ManeuverError, StepHook};
 use super::plant::Ground;
 use super::run::Simulation;
 use super::state::idx;
 use super::tune::{speed_loop_gains, UltimateGain};
 use crate::course::Course;
-use crate::units::{kph_to_mps, mps_to_kph, G};
+use crate::units::{kph_to_mps, mps_to_kph};
 use crate::vehicle::model::Vehicle;
 use crate::vehicle::resistance::Grade;
 
 /// Lap settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct LapOptions {
     /// Integration step, s.
     pub dt_s: f64,
@@ -25,22 +26,100 @@ pub struct LapOptions {
     pub laps: usize,
     /// Run-in before the start line on a closed course, m: the measured lap is flying.
     pub run_in_m: f64,
-    /// Speed-loop tuning rule.
-    pub tuning_rule: TuningRule,
-    /// Use this ultimate gain and period instead of measuring them by relay first.
+    /// The driver file: lateral and speed-planning parameters, the speed-loop rule and gain
+    /// schedule (shared, so cloning options for parallel laps is cheap).
+    pub driver: Arc<DriverFile>,
+    /// Use this ultimate gain and period instead of the driver file's schedule (or, outside the
+    /// schedule, a relay measurement).
     pub speed_loop: Option<UltimateGain>,
 }
 
 impl Default for LapOptions {
     /// 2 ms step (see `ManeuverOptions`), one lap, 300 m run-in (enough to reach 50 km/h at
-    /// full throttle), the "no overshoot" speed-loop rule.
+    /// full throttle), the embedded driver file `drivers/pid-follower.toml`.
     fn default() -> Self {
         Self {
             dt_s: 2e-3,
             laps: 1,
             run_in_m: 300.0,
-            tuning_rule: TuningRule::NoOvershoot,
+            driver: Arc::new(DriverFile::embedded().clone()),
             speed_loop: None,
+        }
+    }
+}
+
+impl LapOptions {
+    /// The speed loop's ultimate gain and period at `target_kph`: [`LapOptions::speed_loop`] if
+    /// given, else the driver file's schedule interpolated at the target, else (outside the
+    /// schedule) a relay measurement on `level` ground.
+    pub fn speed_loop_at(
+        &self,
+        vehicle: &Vehicle,
+        level: Ground,
+        target_kph: f64,
+    ) -> Result<SpeedLoopReport, ManeuverError> {
+        let (given, source) = match self.speed_loop {
+            Some(ug) => (Some(ug), SpeedLoopSource::Given),
+            None => match self.driver.ultimate_gain_at(target_kph) {
+                Some(ug) => (Some(ug), SpeedLoopSource::Schedule),
+                None => (None, SpeedLoopSource::Relay),
+            },
+        };
+        let ug = speed_loop_gains(vehicle, level, target_kph, self.dt_s, given)?;
+        let g = self.driver.speed_gains(ug);
+        Ok(SpeedLoopReport {
+            source,
+            rule: self.driver.rule.name(),
+            ku: ug.ku,
+            tu_s: ug.tu,
+            bias_throttle: ug.bias_throttle,
+            kp: g.kp,
+            ki: g.ki,
+            kd: g.kd,
+        })
+    }
+}
+
+/// Where a lap's speed-loop ultimate gain and period came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpeedLoopSource {
+    /// [`LapOptions::speed_loop`].
+    Given,
+    /// The driver file's schedule, interpolated at the target speed.
+    Schedule,
+    /// A relay test run before the lap (the target is outside the schedule).
+    Relay,
+}
+
+/// The speed loop a lap used: ultimate gain and period, their source and the PID gains.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpeedLoopReport {
+    /// Where `ku` and `tu_s` came from.
+    pub source: SpeedLoopSource,
+    /// Tuning rule name.
+    pub rule: &'static str,
+    /// Ultimate gain, throttle per m/s.
+    pub ku: f64,
+    /// Ultimate period, s.
+    pub tu_s: f64,
+    /// Bias throttle of the relay test.
+    pub bias_throttle: f64,
+    /// Proportional gain, throttle per m/s.
+    pub kp: f64,
+    /// Integral gain, throttle per m.
+    pub ki: f64,
+    /// Derivative gain, throttle per m/s².
+    pub kd: f64,
+}
+
+impl SpeedLoopReport {
+    /// The PID gains.
+    pub fn gains(&self) -> PidGains {
+        PidGains {
+            kp: self.kp,
+            ki: self.ki,
+            kd: self.kd,
         }
     }
 }
@@ -74,30 +153,8 @@ pub struct LapReport {
     pub wall_time_s: f64,
     /// Energy audit of the measured part.
     pub audit: EnergyAudit,
-}
-
-/// Driver parameters for a target speed: the lateral and speed-planning values of
-/// steering-course-driver.md sections 4.2-4.5 (Stanley-type skid-steer law, 0.3 g turn speed,
-/// +1.0 / -1.5 m/s² passes) and the measured speed-loop gains.
-pub fn follower_params(target_mps: f64, speed_gains: PidGains) -> FollowerParams {
-    FollowerParams {
-        target_speed_mps: target_mps,
-        lateral_accel_max_mps2: 0.3 * G,
-        accel_max_mps2: 1.0,
-        decel_max_mps2: 1.5,
-        jerk_max_mps3: 1.0,
-        feedforward_time_s: 0.5,
-        cross_track_gain: 1.0,
-        softening_speed_mps: 1.0,
-        heading_time_constant_s: 1.0,
-        yaw_gains: PidGains {
-            kp: 0.5,
-            ki: 0.5,
-            kd: 0.0,
-        },
-        yaw_per_yoke_initial: 0.5,
-        speed_gains,
-    }
+    /// The speed loop's gains and where they came from.
+    pub speed_loop: SpeedLoopReport,
 }
 
 /// Drives `course` at `target_kph` with the PID path follower.
@@ -121,9 +178,8 @@ pub fn run_lap(
         surface,
     };
     let v_set = kph_to_mps(target_kph);
-    let ug = speed_loop_gains(vehicle, level, target_kph, opts.dt_s, opts.speed_loop)?;
-    let mut driver =
-        PathFollower::new(follower_params(v_set, opts.tuning_rule.gains(ug.ku, ug.tu)));
+    let speed_loop = opts.speed_loop_at(vehicle, level, target_kph)?;
+    let mut driver = PathFollower::new(opts.driver.follower_params(v_set, speed_loop.gains()));
     let length = course.length_m();
     let closed = course.is_closed();
     let (start, measure_from, measure_len) = if closed {
@@ -225,5 +281,6 @@ pub fn run_lap(
         sim_time_s: sim.state.t,
         wall_time_s: f64::NAN,
         audit,
+        speed_loop,
     })
 }

@@ -2,6 +2,7 @@
 //! runners that drive it with a [`drivers::Driver`].
 
 pub mod audit;
+pub mod driver_file;
 pub mod integrator;
 pub mod lap;
 pub mod maneuver;
@@ -12,3 +13,4 @@ pub mod signals;
 pub mod state;
 pub mod steady;
 pub mod tune;
+pub mod tune_file;

@@ -14,7 +14,7 @@ use crate::vehicle::model::Vehicle;
 
 /// Relay amplitude in throttle: large enough to give a clear oscillation, small enough to stay on
 /// the command schedule's smooth part.
-const RELAY_AMPLITUDE: f64 = 0.03;
+pub(crate) const RELAY_AMPLITUDE: f64 = 0.03;
 /// PI gains (throttle per m/s, per m) used only to settle before the relay starts: slow and safe,
 /// the relay measures the real loop afterwards.
 const SETTLE_GAINS: PidGains = PidGains {
@@ -23,11 +23,11 @@ const SETTLE_GAINS: PidGains = PidGains {
     kd: 0.0,
 };
 /// Settling time before the relay, s.
-const SETTLE_S: f64 = 40.0;
+pub(crate) const SETTLE_S: f64 = 40.0;
 /// Relay cycles ignored while the oscillation builds up, then cycles measured.
-const WARMUP_CYCLES: usize = 2;
+pub(crate) const WARMUP_CYCLES: usize = 2;
 /// Relay cycles averaged.
-const MEASURED_CYCLES: usize = 3;
+pub(crate) const MEASURED_CYCLES: usize = 3;
 /// Longest relay run, s.
 const RELAY_TIMEOUT_S: f64 = 120.0;
 
@@ -136,4 +136,57 @@ pub fn speed_loop_gains(
              the speed is probably above what the vehicle reaches"
         ))
     })
+}
+
+/// Runs [`relay_speed_loop`] on level ground (the vehicle's default surface) at each of
+/// `speeds_kph`, spread over up to `threads` worker threads; the result is in the order of
+/// `speeds_kph` and does not depend on `threads`. A speed without a sustained oscillation is an
+/// error naming it.
+pub fn tune_schedule(
+    vehicle: &Vehicle,
+    speeds_kph: &[f64],
+    dt_s: f64,
+    threads: usize,
+) -> Result<Vec<super::driver_file::SchedulePoint>, super::maneuver::ManeuverError> {
+    use super::maneuver::ManeuverError;
+    let surface = vehicle
+        .surface(&vehicle.default_surface)
+        .map_err(|e| ManeuverError::Infeasible(e.to_string()))?;
+    let ground = Ground {
+        grade: crate::vehicle::resistance::Grade::LEVEL,
+        surface,
+    };
+    let one = |kph: f64| -> Result<super::driver_file::SchedulePoint, ManeuverError> {
+        if !(kph.is_finite() && kph > 0.0) {
+            return Err(ManeuverError::Infeasible(format!(
+                "tune speeds must be positive, found {kph} km/h"
+            )));
+        }
+        let ug = speed_loop_gains(vehicle, ground, kph, dt_s, None)?;
+        Ok(super::driver_file::SchedulePoint {
+            speed_kph: kph,
+            ku: ug.ku,
+            tu: ug.tu,
+            bias_throttle: ug.bias_throttle,
+        })
+    };
+    let threads = threads.clamp(1, speeds_kph.len().max(1));
+    let chunk = speeds_kph.len().div_ceil(threads).max(1);
+    let results: Vec<Result<_, ManeuverError>> = std::thread::scope(|sc| {
+        let handles: Vec<_> = speeds_kph
+            .chunks(chunk)
+            .map(|c| sc.spawn(move || c.iter().map(|&k| one(k)).collect::<Vec<_>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    vec![Err(ManeuverError::Infeasible(
+                        "a relay-test thread panicked".into(),
+                    ))]
+                })
+            })
+            .collect()
+    });
+    results.into_iter().collect()
 }

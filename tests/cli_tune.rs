@@ -1,0 +1,133 @@
+//! `tracksim tune` writes a driver file that `tracksim lap --driver` reads back with the same
+//! gains; bad driver files give errors naming the file and key.
+
+use std::process::Command;
+
+use drivers::TuningRule;
+use tracksim::sim::driver_file::DriverFile;
+use tracksim::sim::plant::Ground;
+use tracksim::sim::tune::relay_speed_loop;
+use tracksim::vehicle::model::Vehicle;
+use tracksim::vehicle::resistance::Grade;
+
+fn tracksim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_tracksim"))
+        .args(args)
+        .output()
+        .expect("the tracksim binary runs")
+}
+
+fn lap_json(driver: &str, kph: &str) -> serde_json::Value {
+    let out = tracksim(&[
+        "lap",
+        "--course",
+        "circle-50m",
+        "--speed-kph",
+        kph,
+        "--driver",
+        driver,
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn tune_writes_a_driver_file_that_lap_reads_back_with_the_same_gains() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("tuned.toml");
+    let f = file.to_str().unwrap();
+    let out = tracksim(&["tune", "--speeds", "20,30", "--rule", "pessen", "--out", f]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.contains("measured: relay test") && text.contains("Written by `tracksim tune`"));
+    // the copied tables keep their provenance comments
+    assert!(text.contains("lateral_accel_max_g = 0.3 # steering-course-driver.md"));
+    let d = DriverFile::load(&file).unwrap();
+    assert_eq!(d.rule, TuningRule::Pessen);
+    assert_eq!(d.schedule.len(), 2);
+
+    // The file holds what the relay test measures, bit for bit.
+    let v = Vehicle::bradley().unwrap();
+    let ground = Ground {
+        grade: Grade::LEVEL,
+        surface: v.surface(&v.default_surface).unwrap(),
+    };
+    let ug = relay_speed_loop(&v, ground, 20.0 / 3.6, 2e-3)
+        .unwrap()
+        .unwrap();
+    assert_eq!(
+        (
+            d.schedule[0].ku,
+            d.schedule[0].tu,
+            d.schedule[0].bias_throttle
+        ),
+        (ug.ku, ug.tu, ug.bias_throttle)
+    );
+
+    // A lap at a scheduled speed uses those values and the Pessen gains of them, no relay.
+    let r = lap_json(f, "20");
+    let sl = &r["speed_loop"];
+    assert_eq!(sl["source"], "schedule");
+    assert_eq!(sl["rule"], "pessen");
+    let g = TuningRule::Pessen.gains(ug.ku, ug.tu);
+    assert_eq!(sl["ku"].as_f64().unwrap(), ug.ku);
+    assert_eq!(sl["kp"].as_f64().unwrap(), g.kp);
+    assert_eq!(sl["ki"].as_f64().unwrap(), g.ki);
+    assert_eq!(sl["kd"].as_f64().unwrap(), g.kd);
+    assert_eq!(r["completed"], true);
+
+    // Between entries the schedule is interpolated; outside it the lap measures by relay.
+    let r = lap_json(f, "25");
+    let mid = 0.5 * (d.schedule[0].ku + d.schedule[1].ku);
+    assert!((r["speed_loop"]["ku"].as_f64().unwrap() - mid).abs() < 1e-12);
+    let r = lap_json(f, "15");
+    assert_eq!(r["speed_loop"]["source"], "relay");
+}
+
+#[test]
+fn bad_driver_files_give_errors_naming_file_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = tracksim::sim::driver_file::PID_FOLLOWER_TOML;
+    let cases = [
+        (
+            good.replacen("decel_max_mps2 = ", "decel_max_mps2 = -", 1),
+            "speed_planning.decel_max_mps2",
+        ),
+        (
+            good.replacen("rule = \"", "rule = \"zn-", 1),
+            "speed_loop.rule",
+        ),
+        (good.replacen("tu = ", "tu = \"slow\" #", 1), "line"),
+    ];
+    for (i, (text, key)) in cases.iter().enumerate() {
+        let p = dir.path().join(format!("bad{i}.toml"));
+        std::fs::write(&p, text).unwrap();
+        let ps = p.to_str().unwrap();
+        for args in [
+            vec!["lap", "--course", "circle-50m", "--driver", ps],
+            vec!["tune", "--speeds", "20", "--driver", ps],
+        ] {
+            let out = tracksim(&args);
+            assert!(!out.status.success());
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(err.contains(ps) && err.contains(key), "{args:?}: {err}");
+        }
+    }
+    let out = tracksim(&["lap", "--driver", "/nonexistent/d.toml"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("/nonexistent/d.toml"),
+        "{err}"
+    );
+    let out = tracksim(&["tune", "--rule", "fast"]);
+    assert!(!out.status.success());
+}
