@@ -22,11 +22,9 @@ fn munson_laps_complete_at_every_target_from_15_to_50_kph() {
             "{kph} km/h: max {}",
             r.cross_track_max_m
         );
-        // The 0.3 m RMS holds up to 40 km/h; at 45-50 km/h it is 0.33-0.38 m today
-        // (open work on the lateral gains), guarded here against getting worse.
-        let rms_limit = if kph <= 40.0 { 0.3 } else { 0.4 };
+        // the limits: RMS at most 0.3 m, maximum at most 1.0 m (above)
         assert!(
-            r.cross_track_rms_m <= rms_limit,
+            r.cross_track_rms_m <= 0.3,
             "{kph} km/h: RMS {}",
             r.cross_track_rms_m
         );

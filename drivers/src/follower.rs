@@ -12,6 +12,18 @@
 //! where `G_hat` is the yaw rate per unit yoke the driver has seen (learned online, like a driver
 //! getting the feel of the vehicle; the driver knows nothing of gears).
 //!
+//! On a straight path with the yaw rate following its command, `e' = V psi_e` and
+//! `psi_e' = Omega_cmd` give, for small errors, the closed-loop cross-track dynamics
+//!
+//! ```text
+//! e'' + e' / tau_h + (k / tau_h) e = 0,   k = k_e V / (V + v_s)
+//! ```
+//!
+//! a damped oscillator with `wn = sqrt(k / tau_h)` and `zeta = 1 / (2 sqrt(k tau_h))`, nearly
+//! independent of speed (the Stanley property). The driver file chooses `k_e tau_h = 1`
+//! (`zeta = 0.5`) and `wn = 2 rad/s`; the feed-forward preview time stands for the
+//! yoke-to-yaw-rate lag (measured on Munson laps, see drivers/pid-follower.toml).
+//!
 //! **Longitudinal.** The allowed speed ahead is the least of the target and `sqrt(a_y,max / |kappa|)`
 //! over the preview distance, brought back to now by the braking limit
 //! (`v_now <= sqrt(v_allow^2 + 2 b d)`); the set point follows it through the jerk-limited
@@ -224,5 +236,115 @@ impl Driver for PathFollower {
 
     fn telemetry(&self) -> DriverTelemetry {
         self.telemetry
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::observation::Pose;
+    use crate::path::{PathPoint, Projection};
+    use crate::PathPreview;
+
+    /// The x axis, 10 km long.
+    struct XAxis;
+
+    impl PathPreview for XAxis {
+        fn length_m(&self) -> f64 {
+            1e4
+        }
+        fn is_closed(&self) -> bool {
+            false
+        }
+        fn point_at(&self, s: f64) -> PathPoint {
+            PathPoint {
+                station_m: s,
+                x_m: s,
+                y_m: 0.0,
+                z_m: 0.0,
+                heading_rad: 0.0,
+                curvature_per_m: 0.0,
+                grade: 0.0,
+            }
+        }
+        fn project(&self, x: f64, y: f64, h: f64, _hint: Option<f64>) -> Projection {
+            Projection {
+                station_m: x,
+                lateral_m: y,
+                heading_error_rad: h,
+                point: self.point_at(x),
+            }
+        }
+    }
+
+    /// On a straight path, with a yaw rate that follows the command (a kinematic hull whose yaw
+    /// rate per yoke is the follower's initial guess), the small-offset cross-track error obeys
+    /// `e'' + e'/tau_h + k_e V/(V + v_s)/tau_h e = 0` (from `e' = V psi_e`,
+    /// `psi_e' = Omega_cmd`): a damped oscillator with `wn = sqrt(k/tau_h)`,
+    /// `zeta = 1/(2 sqrt(k tau_h))` for `k = k_e V/(V + v_s)`.
+    #[test]
+    fn cross_track_offset_decays_as_the_closed_form_second_order_system() {
+        let p = FollowerParams {
+            target_speed_mps: 10.0,
+            lateral_accel_max_mps2: 3.0,
+            accel_max_mps2: 1.0,
+            decel_max_mps2: 1.5,
+            jerk_max_mps3: 1.0,
+            feedforward_time_s: 0.1,
+            cross_track_gain: 2.0,
+            softening_speed_mps: 1.0,
+            heading_time_constant_s: 0.5,
+            yaw_gains: PidGains {
+                kp: 0.5,
+                ki: 0.5,
+                kd: 0.0,
+            },
+            yaw_per_yoke_initial: 0.5,
+            speed_gains: PidGains {
+                kp: 0.1,
+                ki: 0.0,
+                kd: 0.0,
+            },
+        };
+        let mut f = PathFollower::new(p);
+        let (v, dt, e0) = (10.0, 1e-3, 0.05);
+        let (mut x, mut y, mut h, mut yaw_rate) = (0.0, e0, 0.0, 0.0);
+        let k = p.cross_track_gain * v / (v + p.softening_speed_mps);
+        let tau = p.heading_time_constant_s;
+        let wn = (k / tau).sqrt();
+        let zeta = 1.0 / (2.0 * (k * tau).sqrt());
+        let wd = wn * (1.0 - zeta * zeta).sqrt();
+        let mut worst: f64 = 0.0;
+        for i in 0..5000 {
+            let t = i as f64 * dt;
+            let closed = e0
+                * (-zeta * wn * t).exp()
+                * ((wd * t).cos() + zeta / (1.0 - zeta * zeta).sqrt() * (wd * t).sin());
+            worst = worst.max((y - closed).abs());
+            let obs = Observation {
+                time_s: t,
+                pose: Pose {
+                    x_m: x,
+                    y_m: y,
+                    heading_rad: h,
+                },
+                speed_mps: v,
+                yaw_rate_rps: yaw_rate,
+                accel_mps2: 0.0,
+                path: Some(&XAxis),
+            };
+            let c = f.act(&obs, dt);
+            yaw_rate = p.yaw_per_yoke_initial * c.steer;
+            x += v * h.cos() * dt;
+            y += v * h.sin() * dt;
+            h += yaw_rate * dt;
+        }
+        // 3 % of the initial offset: the Euler steps, the one-step yoke delay and atan/sin
+        // nonlinearity at a 5 cm offset are well below it.
+        assert!(
+            worst < 0.03 * e0,
+            "largest deviation from the closed form {worst} m"
+        );
+        assert!(y.abs() < 0.01 * e0, "settled: {y}");
     }
 }
