@@ -37,8 +37,15 @@ pub struct LapArgs {
     #[arg(long, value_enum)]
     pub direction: Option<DirectionArg>,
     /// Write every signal and the course to this Rerun recording (.rrd).
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "connect")]
     pub rrd: Option<PathBuf>,
+    /// Stream the same signals live to a running Rerun viewer at this gRPC URL (default: the
+    /// Rerun default, rerun+http://127.0.0.1:9876/proxy; start a viewer with `rerun`).
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = rerun::DEFAULT_CONNECT_URL)]
+    pub connect: Option<String>,
+    /// Pace the simulation to the wall clock, so a person can watch the driver work.
+    #[arg(long)]
+    pub realtime: bool,
     /// Recording rate, Hz.
     #[arg(long, default_value_t = crate::record::DEFAULT_RECORD_RATE_HZ, value_name = "HZ")]
     pub record_hz: f64,
@@ -91,6 +98,7 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
     let opts = LapOptions {
         laps: args.laps,
         driver: std::sync::Arc::new(load_driver(args.driver.as_deref())?),
+        realtime: args.realtime,
         ..LapOptions::default()
     };
     let geometry: Vec<[f64; 3]> = (0..course.sample_count())
@@ -98,6 +106,7 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
         .collect();
     let target = RecordTarget {
         rrd: args.rrd.clone(),
+        connect: args.connect.clone(),
         rate_hz: args.record_hz,
         ..RecordTarget::default()
     };
@@ -123,7 +132,9 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
         return print_json(&rep);
     }
     print_table(&rep);
-    if args.rrd.is_some() {
+    if let Some(url) = &args.connect {
+        println!("streamed to the viewer at {url}");
+    } else if args.rrd.is_some() {
         println!("recorded: {written}");
     }
     Ok(())

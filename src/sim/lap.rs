@@ -8,6 +8,7 @@ use serde::Serialize;
 use super::audit::EnergyAudit;
 use super::driver_file::DriverFile;
 use super::maneuver::{driver_steps, ManeuverError, StepHook};
+use super::pace::RealtimePacer;
 use super::plant::Ground;
 use super::run::Simulation;
 use super::state::idx;
@@ -32,6 +33,9 @@ pub struct LapOptions {
     /// Use this ultimate gain and period instead of the driver file's schedule (or, outside the
     /// schedule, a relay measurement).
     pub speed_loop: Option<UltimateGain>,
+    /// Pace the run to the wall clock (sleeping at the driver rate), for watching it live.
+    /// Results are the same bits either way; only the wall time changes.
+    pub realtime: bool,
 }
 
 impl Default for LapOptions {
@@ -44,6 +48,7 @@ impl Default for LapOptions {
             run_in_m: 300.0,
             driver: Arc::new(DriverFile::embedded().clone()),
             speed_loop: None,
+            realtime: false,
         }
     }
 }
@@ -207,6 +212,7 @@ pub fn run_lap(
     let mut k = 0usize;
     let mut ground = level;
     let mut tel = DriverTelemetry::default();
+    let pacer = opts.realtime.then(|| RealtimePacer::new(sim.state.t));
     loop {
         if sim.state.t > timeout {
             break;
@@ -218,6 +224,9 @@ pub fn run_lap(
             hook(&sim, &sig, &tel);
             k += 1;
             continue;
+        }
+        if let Some(p) = &pacer {
+            p.pace(sim.state.t);
         }
         let pose = sim.pose();
         let proj = course.project(pose.x_m, pose.y_m, pose.heading_rad, hint);

@@ -6,6 +6,7 @@ pub mod driver_file;
 pub mod integrator;
 pub mod lap;
 pub mod maneuver;
+pub mod pace;
 pub mod performance;
 pub mod plant;
 pub mod run;
