@@ -1,31 +1,18 @@
-//! A full Munson lap at 30 km/h with the PID path follower (speed-loop gains measured once,
-//! outside the timing), without recording and with the default-rate CSV-free null path vs the
+//! A full Munson lap at 30 km/h with the PID path follower (speed-loop gains from the driver
+//! file's schedule), without recording and with the default-rate CSV-free null path vs the
 //! Rerun file recorder. Issue target: at least 5,000x real time; recording adds at most 50 %.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use tracksim::cli::record_run::{RecordTarget, RunRecorder};
 use tracksim::course::Course;
 use tracksim::sim::lap::{run_lap, LapOptions};
-use tracksim::sim::plant::Ground;
-use tracksim::sim::tune::relay_speed_loop;
 use tracksim::vehicle::model::Vehicle;
-use tracksim::vehicle::resistance::Grade;
 
 fn bench(c: &mut Criterion) {
     let v = Vehicle::bradley().unwrap();
     let course = Course::builtin("munson").unwrap();
-    let ground = Ground {
-        grade: Grade::LEVEL,
-        surface: v.surface(&v.default_surface).unwrap(),
-    };
-    let opts0 = LapOptions::default();
-    let ug = relay_speed_loop(&v, ground, 30.0 / 3.6, opts0.dt_s)
-        .unwrap()
-        .unwrap();
-    let opts = LapOptions {
-        speed_loop: Some(ug),
-        ..opts0
-    };
+    // The driver file's schedule covers 30 km/h: no relay test inside the timing.
+    let opts = LapOptions::default();
     let r = run_lap(&v, &course, 30.0, &opts, &mut |_, _, _| {}).unwrap();
     eprintln!("lap: {:.1} s simulated (incl. 300 m run-in)", r.sim_time_s);
     let mut g = c.benchmark_group("munson_lap_30kph");

@@ -6,7 +6,7 @@ use std::process::Command;
 use drivers::TuningRule;
 use tracksim::sim::driver_file::DriverFile;
 use tracksim::sim::plant::Ground;
-use tracksim::sim::tune::relay_speed_loop;
+use tracksim::sim::tune::{relay_speed_loop, robust_speed_loop_gains};
 use tracksim::vehicle::model::Vehicle;
 use tracksim::vehicle::resistance::Grade;
 
@@ -57,13 +57,17 @@ fn tune_writes_a_driver_file_that_lap_reads_back_with_the_same_gains() {
 
     // The file holds what the relay test measures, bit for bit.
     let v = Vehicle::bradley().unwrap();
-    let ground = Ground {
+    let surface = v.surface(&v.default_surface).unwrap();
+    let ug = robust_speed_loop_gains(&v, surface, 20.0, 2e-3).unwrap();
+    // ... which is the least-Ku relay test over the tune grades, level ground among them
+    let level = Ground {
         grade: Grade::LEVEL,
-        surface: v.surface(&v.default_surface).unwrap(),
+        surface,
     };
-    let ug = relay_speed_loop(&v, ground, 20.0 / 3.6, 2e-3)
+    let ug_level = relay_speed_loop(&v, level, 20.0 / 3.6, 2e-3)
         .unwrap()
         .unwrap();
+    assert!(ug.ku <= ug_level.ku);
     assert_eq!(
         (
             d.schedule[0].ku,

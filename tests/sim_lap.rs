@@ -64,3 +64,36 @@ fn sparse_and_noisy_gps_tracks_are_driven() {
         );
     }
 }
+
+/// Regression: Munson at 30 km/h used 132.7 L/100 km between 110.3 at 25 and 113.8 at 35. The
+/// speed-loop gains came from a level-ground relay test that saw only the top-ratio (governor)
+/// regime (Ku 7.4); on the loop's climbs the ratio loop is active with a 4x lower ultimate gain,
+/// and the too-high gains drove a throttle/brake limit cycle. Tuning now keeps the least Ku over
+/// level and mild climbs (`tune::robust_speed_loop_gains`).
+#[test]
+fn no_fuel_bump_at_30_kph_from_a_speed_loop_limit_cycle() {
+    let c = Course::builtin("munson").unwrap();
+    let v = Vehicle::bradley().unwrap();
+    let mut fuel = Vec::new();
+    for kph in [25.0, 30.0, 35.0] {
+        let (mut braking, mut steps) = (0usize, 0usize);
+        let r = run_lap(&v, &c, kph, &LapOptions::default(), &mut |_, s, _| {
+            steps += 1;
+            braking += usize::from(s.controls.brake > 0.0);
+        })
+        .unwrap();
+        let share = braking as f64 / steps as f64;
+        // The driver brakes a little before turns and on descents (about 5 % of steps at 25 km/h);
+        // the limit cycle had the brake on 19 % of the measured lap at 30.
+        assert!(
+            share < 0.10,
+            "{kph} km/h: brake on {:.1} % of steps",
+            100.0 * share
+        );
+        fuel.push(r.fuel_l_per_100km);
+    }
+    assert!(
+        fuel[1] <= 1.05 * fuel[0].max(fuel[2]),
+        "L/100 km at 25/30/35 km/h: {fuel:?}"
+    );
+}

@@ -12,7 +12,7 @@ use super::pace::RealtimePacer;
 use super::plant::Ground;
 use super::run::Simulation;
 use super::state::idx;
-use super::tune::{speed_loop_gains, UltimateGain};
+use super::tune::{robust_speed_loop_gains, UltimateGain};
 use crate::course::Course;
 use crate::units::{kph_to_mps, mps_to_kph};
 use crate::vehicle::model::Vehicle;
@@ -56,7 +56,8 @@ impl Default for LapOptions {
 impl LapOptions {
     /// The speed loop's ultimate gain and period at `target_kph`: [`LapOptions::speed_loop`] if
     /// given, else the driver file's schedule interpolated at the target, else (outside the
-    /// schedule) a relay measurement on `level` ground.
+    /// schedule) relay measurements on level ground and mild climbs
+    /// ([`robust_speed_loop_gains`]); `level` gives the surface.
     pub fn speed_loop_at(
         &self,
         vehicle: &Vehicle,
@@ -70,7 +71,10 @@ impl LapOptions {
                 None => (None, SpeedLoopSource::Relay),
             },
         };
-        let ug = speed_loop_gains(vehicle, level, target_kph, self.dt_s, given)?;
+        let ug = match given {
+            Some(ug) => ug,
+            None => robust_speed_loop_gains(vehicle, level.surface, target_kph, self.dt_s)?,
+        };
         let g = self.driver.speed_gains(ug);
         Ok(SpeedLoopReport {
             source,

@@ -138,7 +138,41 @@ pub fn speed_loop_gains(
     })
 }
 
-/// Runs [`relay_speed_loop`] on level ground (the vehicle's default surface) at each of
+/// Grades (fractions) of the relay tests behind one schedule entry: level and two mild climbs,
+/// inside the Munson loop's -1.4 ... +1.7 % (courses/munson.toml).
+pub const TUNE_GRADES: [f64; 3] = [0.0, 0.01, 0.02];
+
+/// The speed loop's ultimate gain at `speed_kph` for a lap: the relay test on each of
+/// [`TUNE_GRADES`] (default surface), keeping the one with the smallest `Ku`, i.e. the least gain
+/// margin. Why: the loop's plant changes regime where the ratio reaches the top of range 3 (the
+/// engine leaves its command schedule and the governor droop sets its torque). On level ground at
+/// 30 km/h the relay sees only that regime (Ku 7.4, Tu 0.53 s); a lap also climbs, where the
+/// ratio loop is active and the ultimate gain is 4x lower (Ku 1.8 at +1 %), so gains from the level
+/// test alone drove a limit cycle (engine 1300-2000 rpm, brake on 19 % of steps, +20 % fuel on
+/// Munson). A grade where the speed cannot be held (no oscillation) is skipped; level must work.
+pub fn robust_speed_loop_gains(
+    vehicle: &Vehicle,
+    surface: crate::vehicle::surface::Surface,
+    speed_kph: f64,
+    dt_s: f64,
+) -> Result<UltimateGain, super::maneuver::ManeuverError> {
+    let at = |g: f64| Ground {
+        grade: crate::vehicle::resistance::Grade::from_fraction(g),
+        surface,
+    };
+    let mut best = speed_loop_gains(vehicle, at(TUNE_GRADES[0]), speed_kph, dt_s, None)?;
+    for &g in &TUNE_GRADES[1..] {
+        let mps = crate::units::kph_to_mps(speed_kph);
+        if let Some(ug) = relay_speed_loop(vehicle, at(g), mps, dt_s)? {
+            if ug.ku < best.ku {
+                best = ug;
+            }
+        }
+    }
+    Ok(best)
+}
+
+/// Runs [`robust_speed_loop_gains`] (the vehicle's default surface) at each of
 /// `speeds_kph`, spread over up to `threads` worker threads; the result is in the order of
 /// `speeds_kph` and does not depend on `threads`. A speed without a sustained oscillation is an
 /// error naming it.
@@ -152,17 +186,13 @@ pub fn tune_schedule(
     let surface = vehicle
         .surface(&vehicle.default_surface)
         .map_err(|e| ManeuverError::Infeasible(e.to_string()))?;
-    let ground = Ground {
-        grade: crate::vehicle::resistance::Grade::LEVEL,
-        surface,
-    };
     let one = |kph: f64| -> Result<super::driver_file::SchedulePoint, ManeuverError> {
         if !(kph.is_finite() && kph > 0.0) {
             return Err(ManeuverError::Infeasible(format!(
                 "tune speeds must be positive, found {kph} km/h"
             )));
         }
-        let ug = speed_loop_gains(vehicle, ground, kph, dt_s, None)?;
+        let ug = robust_speed_loop_gains(vehicle, surface, kph, dt_s)?;
         Ok(super::driver_file::SchedulePoint {
             speed_kph: kph,
             ku: ug.ku,

@@ -7,7 +7,22 @@ use std::fmt::Write as _;
 use drivers::TuningRule;
 
 use super::driver_file::SchedulePoint;
-use super::tune::{MEASURED_CYCLES, RELAY_AMPLITUDE, SETTLE_S, WARMUP_CYCLES};
+use super::tune::{MEASURED_CYCLES, RELAY_AMPLITUDE, SETTLE_S, TUNE_GRADES, WARMUP_CYCLES};
+
+/// The tune grades in percent, e.g. `0/+1/+2`.
+fn grades_pct() -> String {
+    let g: Vec<String> = TUNE_GRADES
+        .iter()
+        .map(|g| {
+            if *g == 0.0 {
+                "0".to_string()
+            } else {
+                format!("{:+}", g * 100.0)
+            }
+        })
+        .collect();
+    g.join("/")
+}
 
 /// The table-header name of a TOML line (`[a.b]` or `[[a.b]]`), if the line is one.
 fn header_name(line: &str) -> Option<&str> {
@@ -93,17 +108,18 @@ pub fn write_driver_file(
         let _ = writeln!(
             s,
             "\n[[speed_loop.schedule]]\n\
-             # measured: relay test on level ground at {kph} km/h, relay +-{RELAY_AMPLITUDE} throttle\n\
-             # about the bias that held the speed after {SETTLE_S} s of PI settling; Tu is the mean\n\
-             # period of {MEASURED_CYCLES} cycles after {WARMUP_CYCLES} warm-up cycles, Ku = 4 h / (pi a)\n\
+             # measured: relay test at {kph} km/h, relay +-{RELAY_AMPLITUDE} throttle about the bias that\n\
+             # held the speed after {SETTLE_S} s of PI settling; Tu is the mean period of {MEASURED_CYCLES} cycles\n\
+             # after {WARMUP_CYCLES} warm-up cycles, Ku = 4 h / (pi a); the least Ku of grades {grades} %\n\
              speed_kph = {kph:?} # set point of the relay test\n\
              ku = {ku:?} # measured: relay test, Ku={ku:.4} throttle per m/s\n\
              tu = {tu:?} # measured: relay test, Tu={tu:.3} s\n\
-             bias_throttle = {b:?} # measured: relay test, throttle that held {kph} km/h",
+             bias_throttle = {b:?} # measured: relay test, throttle that held {kph} km/h in that test",
             kph = p.speed_kph,
             ku = p.ku,
             tu = p.tu,
             b = p.bias_throttle,
+            grades = grades_pct(),
         );
     }
     s
