@@ -12,6 +12,7 @@ mod performance;
 mod quasi;
 pub mod record_run;
 mod transmission;
+mod tune;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -64,7 +65,7 @@ pub enum Command {
     /// speed km/h and fuel L/100 km without and with steering, steering delta %) beside the
     /// paper's values.
     Quasi(quasi::QuasiArgs),
-    /// Fits the four unknown parameters against the paper's Table 1 (course grade and radius
+    /// Fits the unknown parameters against the paper's Table 1 (course grade and radius
     /// scales against the two average-speed columns; accessory load, W, and running-gear
     /// rolling resistance, %, against the W/O-steer fuel column) and writes the calibrated
     /// vehicle and course files and fit-report.md to --out. The with-steer fuel and the
@@ -75,6 +76,10 @@ pub enum Command {
     /// parallel, in one table with the paper's Table 1 (average speed km/h, fuel L/100 km,
     /// steering delta %, differences %) and a per-lap fuel breakdown (L).
     Compare(compare::CompareArgs),
+    /// Measures the speed loop by relay feedback at each target speed (km/h) and writes the
+    /// driver file with the gain schedule (Ku, Tu, bias throttle) and the tuning rule; every
+    /// other parameter is copied from the input driver file.
+    Tune(tune::TuneArgs),
 }
 
 /// Parses the command line, runs the command and maps errors to exit status 1.
@@ -99,6 +104,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Lap(args)) => lap::run(&vehicle, &args),
         Some(Command::Calibrate(args)) => calibrate::run(&vehicle, &args),
         Some(Command::Quasi(args)) => quasi::run(&vehicle, &args),
+        Some(Command::Tune(args)) => tune::run(&vehicle, &args),
         Some(Command::Performance(args)) => performance::run_performance(&vehicle, &args),
         Some(Command::Compare(args)) => compare::run(&vehicle, &args),
         None => compare::run(&vehicle, &compare::CompareArgs::bare()),

@@ -3,9 +3,11 @@
 
 pub mod audit;
 pub mod breakdown;
+pub mod driver_file;
 pub mod integrator;
 pub mod lap;
 pub mod maneuver;
+pub mod pace;
 pub mod performance;
 pub mod plant;
 pub mod run;
@@ -13,3 +15,4 @@ pub mod signals;
 pub mod state;
 pub mod steady;
 pub mod tune;
+pub mod tune_file;

@@ -14,7 +14,7 @@ use crate::vehicle::model::Vehicle;
 
 /// Relay amplitude in throttle: large enough to give a clear oscillation, small enough to stay on
 /// the command schedule's smooth part.
-const RELAY_AMPLITUDE: f64 = 0.03;
+pub(crate) const RELAY_AMPLITUDE: f64 = 0.03;
 /// PI gains (throttle per m/s, per m) used only to settle before the relay starts: slow and safe,
 /// the relay measures the real loop afterwards.
 const SETTLE_GAINS: PidGains = PidGains {
@@ -23,11 +23,11 @@ const SETTLE_GAINS: PidGains = PidGains {
     kd: 0.0,
 };
 /// Settling time before the relay, s.
-const SETTLE_S: f64 = 40.0;
+pub(crate) const SETTLE_S: f64 = 40.0;
 /// Relay cycles ignored while the oscillation builds up, then cycles measured.
-const WARMUP_CYCLES: usize = 2;
+pub(crate) const WARMUP_CYCLES: usize = 2;
 /// Relay cycles averaged.
-const MEASURED_CYCLES: usize = 3;
+pub(crate) const MEASURED_CYCLES: usize = 3;
 /// Longest relay run, s.
 const RELAY_TIMEOUT_S: f64 = 120.0;
 
@@ -136,4 +136,87 @@ pub fn speed_loop_gains(
              the speed is probably above what the vehicle reaches"
         ))
     })
+}
+
+/// Grades (fractions) of the relay tests behind one schedule entry: level and two mild climbs,
+/// inside the Munson loop's -1.4 ... +1.7 % (courses/munson.toml).
+pub const TUNE_GRADES: [f64; 3] = [0.0, 0.01, 0.02];
+
+/// The speed loop's ultimate gain at `speed_kph` for a lap: the relay test on each of
+/// [`TUNE_GRADES`] (default surface), keeping the one with the smallest `Ku`, i.e. the least gain
+/// margin. Why: the loop's plant changes regime where the ratio reaches the top of range 3 (the
+/// engine leaves its command schedule and the governor droop sets its torque). On level ground at
+/// 30 km/h the relay sees only that regime (Ku 7.4, Tu 0.53 s); a lap also climbs, where the
+/// ratio loop is active and the ultimate gain is 4x lower (Ku 1.8 at +1 %), so gains from the level
+/// test alone drove a limit cycle (engine 1300-2000 rpm, brake on 19 % of steps, +20 % fuel on
+/// Munson). A grade where the speed cannot be held (no oscillation) is skipped; level must work.
+pub fn robust_speed_loop_gains(
+    vehicle: &Vehicle,
+    surface: crate::vehicle::surface::Surface,
+    speed_kph: f64,
+    dt_s: f64,
+) -> Result<UltimateGain, super::maneuver::ManeuverError> {
+    let at = |g: f64| Ground {
+        grade: crate::vehicle::resistance::Grade::from_fraction(g),
+        surface,
+    };
+    let mut best = speed_loop_gains(vehicle, at(TUNE_GRADES[0]), speed_kph, dt_s, None)?;
+    for &g in &TUNE_GRADES[1..] {
+        let mps = crate::units::kph_to_mps(speed_kph);
+        if let Some(ug) = relay_speed_loop(vehicle, at(g), mps, dt_s)? {
+            if ug.ku < best.ku {
+                best = ug;
+            }
+        }
+    }
+    Ok(best)
+}
+
+/// Runs [`robust_speed_loop_gains`] (the vehicle's default surface) at each of
+/// `speeds_kph`, spread over up to `threads` worker threads; the result is in the order of
+/// `speeds_kph` and does not depend on `threads`. A speed without a sustained oscillation is an
+/// error naming it.
+pub fn tune_schedule(
+    vehicle: &Vehicle,
+    speeds_kph: &[f64],
+    dt_s: f64,
+    threads: usize,
+) -> Result<Vec<super::driver_file::SchedulePoint>, super::maneuver::ManeuverError> {
+    use super::maneuver::ManeuverError;
+    let surface = vehicle
+        .surface(&vehicle.default_surface)
+        .map_err(|e| ManeuverError::Infeasible(e.to_string()))?;
+    let one = |kph: f64| -> Result<super::driver_file::SchedulePoint, ManeuverError> {
+        if !(kph.is_finite() && kph > 0.0) {
+            return Err(ManeuverError::Infeasible(format!(
+                "tune speeds must be positive, found {kph} km/h"
+            )));
+        }
+        let ug = robust_speed_loop_gains(vehicle, surface, kph, dt_s)?;
+        Ok(super::driver_file::SchedulePoint {
+            speed_kph: kph,
+            ku: ug.ku,
+            tu: ug.tu,
+            bias_throttle: ug.bias_throttle,
+        })
+    };
+    let threads = threads.clamp(1, speeds_kph.len().max(1));
+    let chunk = speeds_kph.len().div_ceil(threads).max(1);
+    let results: Vec<Result<_, ManeuverError>> = std::thread::scope(|sc| {
+        let handles: Vec<_> = speeds_kph
+            .chunks(chunk)
+            .map(|c| sc.spawn(move || c.iter().map(|&k| one(k)).collect::<Vec<_>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    vec![Err(ManeuverError::Infeasible(
+                        "a relay-test thread panicked".into(),
+                    ))]
+                })
+            })
+            .collect()
+    });
+    results.into_iter().collect()
 }
