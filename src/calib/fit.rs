@@ -1,4 +1,4 @@
-//! The fit: block-coordinate least squares over the four parameters of [`super::params`].
+//! The fit: block-coordinate least squares over the five parameters of [`super::params`].
 //!
 //! Each block has its own published column, so the blocks are fitted in turn and the round is
 //! repeated until the parameters settle (the coupling is weak: the running-gear loss changes the

@@ -1,9 +1,11 @@
 //! `tracksim calibrate`: the honest calibration of the unknown parameters against the source
 //! paper's Table 1.
 //!
-//! Four parameters ([`params::PARAMS`]) are fitted to three published columns: the course's
+//! Five parameters ([`params::PARAMS`]) are fitted to three published columns: the course's
 //! grade and radius scales to the two average-speed columns, the accessory load and the
-//! speed-independent rolling (running-gear) resistance to the without-steering fuel column.
+//! rolling (running-gear) resistance law `C_RR = c_rr0 + slope V` to the without-steering fuel
+//! column (a per-time, a per-distance and a speed-proportional term: the three shapes the
+//! column's U needs; with two the fit stayed 6.6 % off).
 //! The with-steering fuel column and the steering delta are then *predictions*: the report
 //! gives their errors against Table 1, and the level top speed (61 km/h, FM 3-22.1) is kept as
 //! an out-of-sample check on the vehicle.

@@ -29,7 +29,7 @@ pub struct Param {
     pub against: &'static str,
 }
 
-/// The four parameters, the fewest that the three groups of published figures need (the
+/// The parameters, the fewest that the three groups of published figures need (the
 /// issue's calibration plan): the course's grades and turn radii against Table 1's two
 /// average-speed columns, and the accessory load and running-gear losses against the
 /// without-steering fuel column. Everything else in Table 1 is a prediction.
@@ -54,7 +54,7 @@ pub const ACCESSORY_W: Param = Param {
     file: FileKind::Vehicle,
     key: "engine.accessories.constant_power_w",
     bounds: [0.0, 60_000.0],
-    against: "Table 1 W/O-steer fuel, 15-50 km/h, jointly with resistance.c_rr0_pct",
+    against: "Table 1 W/O-steer fuel, 15-50 km/h, jointly with resistance.c_rr0_pct and c_rr_slope_pct_per_kph",
 };
 /// Speed-independent rolling (running-gear) resistance, %.
 pub const CRR0_PCT: Param = Param {
@@ -62,7 +62,7 @@ pub const CRR0_PCT: Param = Param {
     file: FileKind::Vehicle,
     key: "resistance.c_rr0_pct",
     bounds: [1.0, 8.0],
-    against: "Table 1 W/O-steer fuel, 15-50 km/h, jointly with engine.accessories.constant_power_w",
+    against: "Table 1 W/O-steer fuel, 15-50 km/h, jointly with engine.accessories.constant_power_w and c_rr_slope_pct_per_kph",
 };
 
 /// Speed-dependent rolling resistance, %/(km/h).
@@ -100,6 +100,23 @@ pub enum ParamError {
         /// Key path.
         key: String,
     },
+}
+
+/// Digits a calibrated value is written with (the fit is not better than that).
+pub const SIGNIFICANT_DIGITS: i32 = 4;
+
+/// `x` rounded to `digits` significant digits.
+pub fn round_sig(x: f64, digits: i32) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let e = x.abs().log10().floor() as i32 - (digits - 1);
+    let f = 10f64.powi(e.abs());
+    if e >= 0 {
+        (x / f).round() * f
+    } else {
+        (x * f).round() / f
+    }
 }
 
 /// A TOML document being edited.
@@ -151,10 +168,30 @@ impl Doc {
             table = table[part].as_table_mut().expect("a table on the key path");
         }
         let last = parts[parts.len() - 1];
-        table[last] = value(x);
+        // The value's earlier provenance is kept after the calibration note ("prior: ..."), so
+        // the estimate it replaced and its source stay readable; a rerun keeps the first prior.
+        let prior = table.get(last).and_then(|i| {
+            let v = i.as_value()?;
+            let old = v.decor().suffix().and_then(|s| s.as_str()).unwrap_or("").trim().trim_start_matches('#').trim().to_string();
+            let old = match old.find("prior: ") {
+                Some(i) if old.starts_with("calibrated:") => old[i + 7..].to_string(),
+                _ if old.starts_with("calibrated:") => String::new(),
+                _ => {
+                    let mut bare = v.clone();
+                    bare.decor_mut().clear();
+                    format!("{} ({old})", bare.to_string().trim())
+                }
+            };
+            (!old.is_empty()).then_some(old)
+        });
+        table[last] = value(round_sig(x, SIGNIFICANT_DIGITS));
         if let Some(c) = comment {
+            let text = match prior {
+                Some(p) => format!("   # {c}; prior: {p}"),
+                None => format!("   # {c}"),
+            };
             if let Some(v) = table[last].as_value_mut() {
-                v.decor_mut().set_suffix(format!("   # {c}"));
+                v.decor_mut().set_suffix(text);
             }
         }
     }
@@ -179,10 +216,16 @@ mod tests {
         d.set("b.z", 0.25, Some("calibrated: new table"));
         let out = d.text();
         assert!(out.contains("x = 1.0   # keep me"), "{out}");
-        assert!(out.contains("y = 3.5   # calibrated: test"), "{out}");
+        assert!(out.contains("y = 3.5   # calibrated: test; prior: 2"), "{out}");
         assert!(out.contains("[b]"), "{out}");
-        let back = Doc::parse("t.toml", &out).unwrap();
+        let mut back = Doc::parse("t.toml", &out).unwrap();
         assert_eq!(back.get("b.z", 0.0).unwrap(), 0.25);
+        // a rerun keeps the first prior, and the old estimate's own comment travels with it
+        back.set("a.y", 1.234567, Some("calibrated: again"));
+        back.set("a.x", 9.0, Some("calibrated: x"));
+        let again = back.text();
+        assert!(again.contains("y = 1.235   # calibrated: again; prior: 2"), "{again}");
+        assert!(again.contains("x = 9.0   # calibrated: x; prior: 1.0 (keep me)"), "{again}");
     }
 
     #[test]

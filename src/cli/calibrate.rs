@@ -1,4 +1,4 @@
-//! `tracksim calibrate`: reruns the fit of the four calibrated parameters against Table 1 and
+//! `tracksim calibrate`: reruns the fit of the five calibrated parameters against Table 1 and
 //! writes the calibrated vehicle and course files with a fit report.
 
 use std::path::{Path, PathBuf};

@@ -67,7 +67,7 @@ pub enum Command {
     Quasi(quasi::QuasiArgs),
     /// Fits the unknown parameters against the paper's Table 1 (course grade and radius
     /// scales against the two average-speed columns; accessory load, W, and running-gear
-    /// rolling resistance, %, against the W/O-steer fuel column) and writes the calibrated
+    /// rolling resistance c_rr0 (%) and slope (%/(km/h)) against the W/O-steer fuel column) and writes the calibrated
     /// vehicle and course files and fit-report.md to --out. The with-steer fuel and the
     /// steering delta are predictions; the report gives their errors.
     Calibrate(calibrate::CalibrateArgs),
