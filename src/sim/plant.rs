@@ -186,10 +186,15 @@ impl<'v> Plant<'v> {
         let aero = v.resistance.aero_force_n(speed);
         let centrifugal = turn.longitudinal_drag_n * dir;
         let brake_max = controls.brake * v.hull.brake_torque_max_nm;
-        let brake = [
-            brake_max * (s[0] / REVERSAL_SMOOTHING).tanh(),
-            brake_max * (s[1] / REVERSAL_SMOOTHING).tanh(),
-        ];
+        // Off the brake (most steps) the two tanh calls would only be multiplied by zero.
+        let brake = if brake_max == 0.0 {
+            [0.0; 2]
+        } else {
+            [
+                brake_max * (s[0] / REVERSAL_SMOOTHING).tanh(),
+                brake_max * (s[1] / REVERSAL_SMOOTHING).tanh(),
+            ]
+        };
         let mut input = DrivetrainInput {
             engine_speed_radps: w,
             engine_torque_nm: eng.net_nm,
@@ -201,7 +206,7 @@ impl<'v> Plant<'v> {
             brake_torque_nm: brake,
         };
         let first = dp.solve(&input);
-        let op = t.evaluate(out.range, w, out.e, first.sprocket_torque_nm)?;
+        let op = t.evaluate_with(out.range, w, out.e, &q, first.sprocket_torque_nm)?;
         input.loss_torque_nm = op.input_torque_nm - op.ideal.input_nm;
         let sol = dp.solve(&input);
         // Derivatives.

@@ -65,7 +65,11 @@ impl FuelResponse {
         let delayed = if self.buffer.len() > 1 {
             let out = self.buffer[self.head];
             self.buffer[self.head] = throttle;
-            self.head = (self.head + 1) % self.buffer.len();
+            // wrap without an integer division (this runs every step)
+            self.head += 1;
+            if self.head == self.buffer.len() {
+                self.head = 0;
+            }
             out
         } else {
             throttle

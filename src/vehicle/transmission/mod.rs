@@ -182,8 +182,24 @@ impl Transmission {
         e: [f64; 2],
         t_sprocket: [f64; 2],
     ) -> Option<OperatingPoint> {
+        let ratios = self.kinematics[r].ratios(e)?;
+        self.evaluate_with(r, w_e, e, &ratios, t_sprocket)
+    }
+
+    /// [`Transmission::evaluate`] with the ratios at `e` already known (`ratios` must be
+    /// `self.ratios(r, e)`): the step loop needs them before the torques, so they are not solved
+    /// twice. Allocation-free.
+    #[inline]
+    pub fn evaluate_with(
+        &self,
+        r: usize,
+        w_e: f64,
+        e: [f64; 2],
+        ratios: &Ratios,
+        t_sprocket: [f64; 2],
+    ) -> Option<OperatingPoint> {
+        let ratios = *ratios;
         let k = &self.kinematics[r];
-        let ratios = k.ratios(e)?;
         let fd = self.final_drive_ratio;
         let t_out = [t_sprocket[0] / fd, t_sprocket[1] / fd];
         let ideal = IdealTorques::solve(k, e, t_out)?;
