@@ -39,14 +39,28 @@ impl Plot {
     }
 }
 
-/// Groups the set into plots: one per (subsystem, unit), in order of first appearance.
+/// Signals drawn in a plot of their own even where another signal of their subsystem shares the
+/// unit: the cross-track error (tenths of a metre) beside the look-ahead point's coordinates
+/// (hundreds of metres) would be a flat line on the shared axis.
+pub(crate) const OWN_PLOT: &[&str] = &["driver/cross_track"];
+
+fn own_plot(s: &Signal) -> bool {
+    OWN_PLOT.contains(&s.entity)
+}
+
+/// Groups the set into plots: one per (subsystem, unit), in order of first appearance; each
+/// signal in [`OWN_PLOT`] alone.
 pub(crate) fn plots(set: &SignalSet) -> Vec<Plot> {
     let mut plots: Vec<Plot> = Vec::new();
     for s in set.signals() {
-        match plots
-            .iter_mut()
-            .find(|p| p.group == s.group() && p.signals[0].unit == s.unit)
-        {
+        let shared = if own_plot(s) {
+            None
+        } else {
+            plots.iter_mut().find(|p| {
+                p.group == s.group() && p.signals[0].unit == s.unit && !own_plot(&p.signals[0])
+            })
+        };
+        match shared {
             Some(p) => p.signals.push(*s),
             None => plots.push(Plot {
                 group: s.group(),
@@ -141,5 +155,23 @@ mod tests {
         // vehicle speed stays apart from the track speeds despite the shared unit.
         assert_eq!(shape, vec![("vehicle", 1), ("tracks", 2), ("tracks", 2)]);
         assert_eq!(p[1].title(), "left track speed, right track speed [m/s]");
+    }
+
+    #[test]
+    fn cross_track_error_has_its_own_plot() {
+        const DRIVER: &[Signal] = &[
+            Signal::new("driver/cross_track", "cross-track error", "m"),
+            Signal::new("driver/lookahead_x", "look-ahead east", "m"),
+            Signal::new("driver/lookahead_y", "look-ahead north", "m"),
+        ];
+        let p = plots(&SignalSet::new(DRIVER));
+        let titles: Vec<String> = p.iter().map(|p| p.title()).collect();
+        assert_eq!(
+            titles,
+            [
+                "cross-track error [m]",
+                "look-ahead east, look-ahead north [m]"
+            ]
+        );
     }
 }
