@@ -9,6 +9,8 @@
 //! torques -> accelerations again with those losses (one fixed-point pass: the loss depends on
 //! the torques it changes only weakly).
 
+use std::cell::Cell;
+
 use crate::units::G;
 use crate::vehicle::drivetrain::{DrivetrainInput, DrivetrainParams, DrivetrainSolution};
 use crate::vehicle::model::Vehicle;
@@ -113,6 +115,14 @@ pub struct Plant<'v> {
     pub vehicle: &'v Vehicle,
     /// Its transmission controller.
     pub controller: RatioController,
+    /// The last pedal position and its scheduled engine speed (rad/s). The driver holds its
+    /// controls for several steps (it acts every 10 ms), so the schedule table is looked up
+    /// only when the pedal moves; the cached value is the table's own, so results are
+    /// bit-identical. NaN at start: no pedal equals it.
+    schedule_cache: Cell<[f64; 2]>,
+    /// The same for the fuelling throttle and the schedule's indicated torque there (N·m): it
+    /// settles to the pedal within a second of a pedal move and then stays put.
+    fuelling_cache: Cell<[f64; 2]>,
 }
 
 impl<'v> Plant<'v> {
@@ -121,6 +131,8 @@ impl<'v> Plant<'v> {
         Self {
             vehicle,
             controller: RatioController::new(&vehicle.transmission.control, &vehicle.schedule),
+            schedule_cache: Cell::new([f64::NAN; 2]),
+            fuelling_cache: Cell::new([f64::NAN; 2]),
         }
     }
 
@@ -144,11 +156,24 @@ impl<'v> Plant<'v> {
         let v = self.vehicle;
         let controls = controls.clamped();
         let w = x.y[idx::ENGINE];
-        let eng = v.engine.torque(w, fuel_throttle);
-        let w_cmd = self.controller.engine_target_radps(
-            v.engine.scheduled_speed_radps(controls.throttle),
-            controls.steer,
-        );
+        let [fuelling, ind_sched] = self.fuelling_cache.get();
+        let ind_sched = if fuelling == fuel_throttle {
+            ind_sched
+        } else {
+            let t = v.engine.scheduled_indicated_nm(fuel_throttle);
+            self.fuelling_cache.set([fuel_throttle, t]);
+            t
+        };
+        let eng = v.engine.torque_at(w, ind_sched);
+        let [pedal, w_sched] = self.schedule_cache.get();
+        let w_sched = if pedal == controls.throttle {
+            w_sched
+        } else {
+            let w = v.engine.scheduled_speed_radps(controls.throttle);
+            self.schedule_cache.set([controls.throttle, w]);
+            w
+        };
+        let w_cmd = self.controller.engine_target_radps(w_sched, controls.steer);
         let out = self
             .controller
             .update(&v.schedule, ctl, w, w_cmd, controls.steer, dt);

@@ -553,7 +553,7 @@ impl Engine {
 
     /// Fuelling on the schedule, `T_ind,sched(θ) = φ(θ)·T_ind,full(n_cmd(θ))`, N·m.
     #[inline]
-    fn scheduled_indicated_nm(&self, throttle: f64) -> f64 {
+    pub fn scheduled_indicated_nm(&self, throttle: f64) -> f64 {
         let th = Self::clamp_throttle(throttle);
         self.sched_fraction.eval(th) * self.indicated_full_load_nm(self.sched_speed.eval(th))
     }
@@ -619,11 +619,18 @@ impl Engine {
     /// Every torque at speed `w_radps` and throttle `throttle` (see the module docs).
     #[inline]
     pub fn torque(&self, w_radps: f64, throttle: f64) -> EngineTorque {
+        self.torque_at(w_radps, self.scheduled_indicated_nm(throttle))
+    }
+
+    /// [`Engine::torque`] with the schedule's fuelling `scheduled_indicated_nm(throttle)` already
+    /// known (a caller that sees the same throttle on many steps looks it up once).
+    #[inline]
+    pub fn torque_at(&self, w_radps: f64, scheduled_indicated_nm: f64) -> EngineTorque {
         let w = Self::clamp_speed(w_radps);
         let ind_full = self.indicated_full_load_nm(w);
         let idle_share = ((self.w_idle - w) / self.w_idle_droop).clamp(0.0, 1.0);
         let ind_idle = ind_full * idle_share;
-        let indicated_nm = ind_full.min(self.scheduled_indicated_nm(throttle).max(ind_idle));
+        let indicated_nm = ind_full.min(scheduled_indicated_nm.max(ind_idle));
         let friction_nm = self.friction_torque_nm(w);
         let fan_nm = self.fan_torque_nm(w);
         let accessory_nm = self.accessory_torque_nm(w);
