@@ -9,6 +9,8 @@
 //! torques -> accelerations again with those losses (one fixed-point pass: the loss depends on
 //! the torques it changes only weakly).
 
+use std::cell::Cell;
+
 use crate::units::G;
 use crate::vehicle::drivetrain::{DrivetrainInput, DrivetrainParams, DrivetrainSolution};
 use crate::vehicle::model::Vehicle;
@@ -113,6 +115,14 @@ pub struct Plant<'v> {
     pub vehicle: &'v Vehicle,
     /// Its transmission controller.
     pub controller: RatioController,
+    /// The last pedal position and its scheduled engine speed (rad/s). The driver holds its
+    /// controls for several steps (it acts every 10 ms), so the schedule table is looked up
+    /// only when the pedal moves; the cached value is the table's own, so results are
+    /// bit-identical. NaN at start: no pedal equals it.
+    schedule_cache: Cell<[f64; 2]>,
+    /// The same for the fuelling throttle and the schedule's indicated torque there (N·m): it
+    /// settles to the pedal within a second of a pedal move and then stays put.
+    fuelling_cache: Cell<[f64; 2]>,
 }
 
 impl<'v> Plant<'v> {
@@ -121,6 +131,8 @@ impl<'v> Plant<'v> {
         Self {
             vehicle,
             controller: RatioController::new(&vehicle.transmission.control, &vehicle.schedule),
+            schedule_cache: Cell::new([f64::NAN; 2]),
+            fuelling_cache: Cell::new([f64::NAN; 2]),
         }
     }
 
@@ -144,11 +156,24 @@ impl<'v> Plant<'v> {
         let v = self.vehicle;
         let controls = controls.clamped();
         let w = x.y[idx::ENGINE];
-        let eng = v.engine.torque(w, fuel_throttle);
-        let w_cmd = self.controller.engine_target_radps(
-            v.engine.scheduled_speed_radps(controls.throttle),
-            controls.steer,
-        );
+        let [fuelling, ind_sched] = self.fuelling_cache.get();
+        let ind_sched = if fuelling == fuel_throttle {
+            ind_sched
+        } else {
+            let t = v.engine.scheduled_indicated_nm(fuel_throttle);
+            self.fuelling_cache.set([fuel_throttle, t]);
+            t
+        };
+        let eng = v.engine.torque_at(w, ind_sched);
+        let [pedal, w_sched] = self.schedule_cache.get();
+        let w_sched = if pedal == controls.throttle {
+            w_sched
+        } else {
+            let w = v.engine.scheduled_speed_radps(controls.throttle);
+            self.schedule_cache.set([controls.throttle, w]);
+            w
+        };
+        let w_cmd = self.controller.engine_target_radps(w_sched, controls.steer);
         let out = self
             .controller
             .update(&v.schedule, ctl, w, w_cmd, controls.steer, dt);
@@ -186,10 +211,15 @@ impl<'v> Plant<'v> {
         let aero = v.resistance.aero_force_n(speed);
         let centrifugal = turn.longitudinal_drag_n * dir;
         let brake_max = controls.brake * v.hull.brake_torque_max_nm;
-        let brake = [
-            brake_max * (s[0] / REVERSAL_SMOOTHING).tanh(),
-            brake_max * (s[1] / REVERSAL_SMOOTHING).tanh(),
-        ];
+        // Off the brake (most steps) the two tanh calls would only be multiplied by zero.
+        let brake = if brake_max == 0.0 {
+            [0.0; 2]
+        } else {
+            [
+                brake_max * (s[0] / REVERSAL_SMOOTHING).tanh(),
+                brake_max * (s[1] / REVERSAL_SMOOTHING).tanh(),
+            ]
+        };
         let mut input = DrivetrainInput {
             engine_speed_radps: w,
             engine_torque_nm: eng.net_nm,
@@ -201,7 +231,7 @@ impl<'v> Plant<'v> {
             brake_torque_nm: brake,
         };
         let first = dp.solve(&input);
-        let op = t.evaluate(out.range, w, out.e, first.sprocket_torque_nm)?;
+        let op = t.evaluate_with(out.range, w, out.e, &q, first.sprocket_torque_nm)?;
         input.loss_torque_nm = op.input_torque_nm - op.ideal.input_nm;
         let sol = dp.solve(&input);
         // Derivatives.
