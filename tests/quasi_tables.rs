@@ -39,7 +39,7 @@ fn dynamic_fuel_lph(v: &Vehicle, kph: f64, grade: f64) -> (f64, f64) {
     let lph = 3600.0 / v.engine.fuel_density_kg_per_l();
     let mut k = 0usize;
     while sim.state.t < 90.0 {
-        if k % 5 == 0 {
+        if k.is_multiple_of(5) {
             c.throttle = pid.update(kph_to_mps(kph), sim.observation(None).speed_mps, 5.0 * dt);
         }
         k += 1;

@@ -172,7 +172,15 @@ impl Doc {
         // the estimate it replaced and its source stay readable; a rerun keeps the first prior.
         let prior = table.get(last).and_then(|i| {
             let v = i.as_value()?;
-            let old = v.decor().suffix().and_then(|s| s.as_str()).unwrap_or("").trim().trim_start_matches('#').trim().to_string();
+            let old = v
+                .decor()
+                .suffix()
+                .and_then(|s| s.as_str())
+                .unwrap_or("")
+                .trim()
+                .trim_start_matches('#')
+                .trim()
+                .to_string();
             let old = match old.find("prior: ") {
                 Some(i) if old.starts_with("calibrated:") => old[i + 7..].to_string(),
                 _ if old.starts_with("calibrated:") => String::new(),
@@ -216,7 +224,10 @@ mod tests {
         d.set("b.z", 0.25, Some("calibrated: new table"));
         let out = d.text();
         assert!(out.contains("x = 1.0   # keep me"), "{out}");
-        assert!(out.contains("y = 3.5   # calibrated: test; prior: 2"), "{out}");
+        assert!(
+            out.contains("y = 3.5   # calibrated: test; prior: 2"),
+            "{out}"
+        );
         assert!(out.contains("[b]"), "{out}");
         let mut back = Doc::parse("t.toml", &out).unwrap();
         assert_eq!(back.get("b.z", 0.0).unwrap(), 0.25);
@@ -224,8 +235,14 @@ mod tests {
         back.set("a.y", 1.234567, Some("calibrated: again"));
         back.set("a.x", 9.0, Some("calibrated: x"));
         let again = back.text();
-        assert!(again.contains("y = 1.235   # calibrated: again; prior: 2"), "{again}");
-        assert!(again.contains("x = 9.0   # calibrated: x; prior: 1.0 (keep me)"), "{again}");
+        assert!(
+            again.contains("y = 1.235   # calibrated: again; prior: 2"),
+            "{again}"
+        );
+        assert!(
+            again.contains("x = 9.0   # calibrated: x; prior: 1.0 (keep me)"),
+            "{again}"
+        );
     }
 
     #[test]

@@ -846,8 +846,13 @@ mod tests {
     fn idle_governor_holds_idle_against_the_accessory_load() {
         // Free engine at closed throttle: find where net torque is zero (bisection) — it must be
         // inside the idle droop band, and the net torque must restore that speed (stable).
-        let e = engine();
-        let s = spec();
+        // The accessory load is the pre-calibration estimate (5 kW, TVE §5.4-5.5), the load the
+        // idle-fuel band below was estimated with: this tests the engine's friction and fuel
+        // calibration, not `tracksim calibrate`'s accessory load (19 kW, fitted to Table 1),
+        // which idles at ~7 L/h, above the band; see the next test and the README.
+        let mut s = spec();
+        s.accessories.constant_power_w = PRE_CALIBRATION_ACCESSORY_W;
+        let e = Engine::from_spec(&s, &Checker::new("test").sub("engine")).unwrap();
         let (mut lo, mut hi) = (
             rpm_to_radps(s.idle_rpm - s.idle_droop_rpm),
             e.idle_speed_radps(),
@@ -872,6 +877,36 @@ mod tests {
             (4.0..=6.0).contains(&lph),
             "idle fuel {lph} L/h at {n_eq} rpm"
         );
+    }
+
+    /// The accessory load estimated before calibration, W (TVE §5.4: alternator and pumps).
+    const PRE_CALIBRATION_ACCESSORY_W: f64 = 5000.0;
+
+    #[test]
+    fn calibrated_accessory_load_idles_above_the_estimated_band() {
+        // With the calibrated accessory load the closed-throttle fuel at idle rises above the
+        // TVE §5.5 band of 4-6 L/h: a tension between the Table 1 fit and that estimate, stated
+        // here so a recalibration that removes it (or makes it worse) is noticed.
+        let e = engine();
+        let s = spec();
+        let (mut lo, mut hi) = (
+            rpm_to_radps(s.idle_rpm - s.idle_droop_rpm),
+            e.idle_speed_radps(),
+        );
+        assert!(
+            e.torque(lo, 0.0).net_nm > 0.0,
+            "the governor still holds idle"
+        );
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if e.torque(mid, 0.0).net_nm > 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let lph = e.fuel_lph(lo, &e.torque(lo, 0.0));
+        assert!(lph > 6.0 && lph < 10.0, "idle fuel {lph} L/h");
     }
 
     fn bsfc_at(e: &Engine, n_rpm: f64, load: f64) -> f64 {

@@ -173,8 +173,15 @@ mod tests {
     #[test]
     fn rolling_resistance_matches_the_note() {
         // SCD §2.1 table: 3.20 % at 20 km/h, 3.80 % at 40, 4.52 % at 64 (secondary road);
-        // §2.2: about 10.3 kN at 30 km/h and 13.3 kN at 64 km/h.
-        let (r, s) = parts();
+        // §2.2: about 10.3 kN at 30 km/h and 13.3 kN at 64 km/h. The law with the note's
+        // coefficients (2.6 % + 0.030 %/(km/h)); the vehicle file now carries the values
+        // `tracksim calibrate` fitted to Table 1.
+        let p = PlantPartsSpec::embedded_default().unwrap();
+        let mut spec = p.resistance.clone();
+        spec.c_rr0_pct = 2.6;
+        spec.c_rr_slope_pct_per_kph = 0.030;
+        let r = Resistance::from_spec(&spec, &Checker::new("t").sub("resistance")).unwrap();
+        let s = p.default_surface().unwrap();
         for (kph, pct) in [(0.0, 2.60), (20.0, 3.20), (40.0, 3.80), (64.0, 4.52)] {
             assert!(
                 (r.c_rr_pct(kph_to_mps(kph), &s) - pct).abs() < 0.005,

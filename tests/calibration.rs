@@ -1,0 +1,57 @@
+//! The committed calibration (calibration/, written by `tracksim calibrate`): its files load,
+//! carry "calibrated:" next to every fitted value, and still reproduce the fitted Table 1
+//! columns with today's model (so a model change that invalidates the fit is noticed).
+
+use tracksim::calib::{summary, Column};
+use tracksim::course::Course;
+use tracksim::quasi::paper::table1;
+use tracksim::quasi::{quasi_table, QuasiModel, Start, TableResolution};
+use tracksim::units::kph_to_mps;
+use tracksim::vehicle::model::Vehicle;
+
+const VEHICLE: &str = include_str!("../calibration/bradley-m2a2.toml");
+const COURSE: &str = include_str!("../calibration/munson.toml");
+
+#[test]
+fn calibrated_files_mark_every_fitted_value() {
+    for key in ["constant_power_w", "c_rr0_pct", "c_rr_slope_pct_per_kph"] {
+        let line = VEHICLE.lines().find(|l| l.starts_with(key)).unwrap();
+        assert!(line.contains("# calibrated: against Table 1"), "{line}");
+        assert!(
+            line.contains("prior:"),
+            "the estimate it replaced stays readable: {line}"
+        );
+    }
+    for key in ["grade_scale", "radius_scale"] {
+        let line = COURSE.lines().find(|l| l.starts_with(key)).unwrap();
+        assert!(line.contains("# calibrated: against Table 1"), "{line}");
+    }
+}
+
+#[test]
+fn the_calibration_still_fits_table1_speeds_and_fuel() {
+    let v = Vehicle::load("calibration/bradley-m2a2.toml", VEHICLE).unwrap();
+    let course = Course::from_toml_str("calibration/munson.toml", COURSE).unwrap();
+    let surface = v.surface(&v.default_surface).unwrap();
+    let paper = table1();
+    let targets: Vec<f64> = paper.iter().map(|r| r.target_kph).collect();
+    let m = QuasiModel::build(
+        &v,
+        &surface,
+        &course,
+        kph_to_mps(50.0),
+        &TableResolution::default(),
+        2,
+    )
+    .unwrap();
+    let t = quasi_table(&m, &course, &targets, Start::Standing).unwrap();
+    let e = summary(&t.rows, &paper);
+    // fitted columns: the 2 % on both average speeds is met
+    assert!(e.no_steer_speed_max_pct < 2.0, "{e:?}");
+    assert!(e.steer_speed_max_pct < 2.0, "{e:?}");
+    // fitted W/O-steer fuel: 4.4 % at the fit, above the 3 %; guard against regressions
+    assert!(e.no_steer_fuel_max_pct < 5.0, "{e:?}");
+    let fuel = tracksim::calib::fit::column_errors(&t.rows, &paper, Column::NoSteerFuel);
+    let rms = (fuel.iter().map(|x| x * x).sum::<f64>() / fuel.len() as f64).sqrt();
+    assert!(rms < 0.03, "W/O-steer fuel RMS error {rms}");
+}
