@@ -50,7 +50,8 @@ fn tune_writes_a_driver_file_that_lap_reads_back_with_the_same_gains() {
     let text = std::fs::read_to_string(&file).unwrap();
     assert!(text.contains("measured: relay test") && text.contains("Written by `tracksim tune`"));
     // the copied tables keep their provenance comments
-    assert!(text.contains("lateral_accel_max_g = 0.3 # steering-course-driver.md"));
+    assert!(text
+        .contains("lateral_accel_max_g = 0.45 # estimate: 75 % of the secondary-road skid limit"));
     let d = DriverFile::load(&file).unwrap();
     assert_eq!(d.rule, TuningRule::Pessen);
     assert_eq!(d.schedule.len(), 2);
