@@ -884,11 +884,17 @@ mod tests {
 
     #[test]
     fn calibrated_accessory_load_idles_above_the_estimated_band() {
-        // With the calibrated accessory load the closed-throttle fuel at idle rises above the
-        // TVE §5.5 band of 4-6 L/h: a tension between the Table 1 fit and that estimate, stated
-        // here so a recalibration that removes it (or makes it worse) is noticed.
-        let e = engine();
-        let s = spec();
+        // With the calibrated accessory load (calibration/bradley-m2a2.toml) the closed-throttle
+        // fuel at idle rises above the TVE §5.5 band of 4-6 L/h: a tension between the Table 1
+        // fit and that estimate, stated here so a recalibration that removes it (or makes it
+        // worse) is noticed.
+        let s = PlantPartsSpec::from_toml(
+            "calibration/bradley-m2a2.toml",
+            include_str!("../../calibration/bradley-m2a2.toml"),
+        )
+        .unwrap()
+        .engine;
+        let e = Engine::from_spec(&s, &Checker::new("test").sub("engine")).unwrap();
         let (mut lo, mut hi) = (
             rpm_to_radps(s.idle_rpm - s.idle_droop_rpm),
             e.idle_speed_radps(),
