@@ -2,40 +2,27 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 
+use super::course_arg::CourseArgs;
 use super::record_run::{RecordTarget, RunRecorder};
 use super::{print_json, VehicleSource};
-use crate::course::{Course, Direction};
 use crate::sim::driver_file::DriverFile;
 use crate::sim::lap::{run_lap, LapOptions, LapReport};
 use crate::vehicle::model::Vehicle;
 
-/// Driving direction round a loop.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum DirectionArg {
-    /// Clockwise seen from above.
-    Cw,
-    /// Counter-clockwise.
-    Ccw,
-}
-
 /// Options of `tracksim lap`.
 #[derive(Debug, Clone, Args)]
 pub struct LapArgs {
-    /// Course: a built-in name (munson, straight-2km, circle-50m, figure-eight, grade-ramp,
-    /// double-lane-change) or a CSV / GPX / segment-TOML file.
-    #[arg(long, default_value = "munson", value_name = "NAME|PATH")]
-    pub course: String,
+    /// The course and the direction round it.
+    #[command(flatten)]
+    pub course: CourseArgs,
     /// Target speed, km/h.
     #[arg(long, default_value_t = 30.0, value_name = "KPH")]
     pub speed_kph: f64,
     /// Laps to measure (closed courses), after a 300 m run-in.
     #[arg(long, default_value_t = 1, value_name = "N")]
     pub laps: usize,
-    /// Direction round a loop (default: the course file's own direction).
-    #[arg(long, value_enum)]
-    pub direction: Option<DirectionArg>,
     /// Write every signal and the course to this Rerun recording (.rrd).
     #[arg(long, value_name = "FILE", conflicts_with = "connect")]
     pub rrd: Option<PathBuf>,
@@ -66,32 +53,10 @@ pub fn load_driver(path: Option<&std::path::Path>) -> anyhow::Result<DriverFile>
     })
 }
 
-/// Loads a built-in or file course.
-pub fn load_course(name: &str) -> anyhow::Result<Course> {
-    if Course::builtin_names().contains(&name) {
-        return Ok(Course::builtin(name)?);
-    }
-    Ok(Course::load(name)?)
-}
-
 /// Runs the command.
 pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
     let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
-    let mut course = load_course(&args.course)?;
-    if let Some(d) = args.direction {
-        let want = match d {
-            DirectionArg::Cw => Direction::Cw,
-            DirectionArg::Ccw => Direction::Ccw,
-        };
-        match course.direction() {
-            Direction::Neither => anyhow::bail!(
-                "--direction needs a closed loop with net turning; `{}` has none",
-                args.course
-            ),
-            have if have != want => course = course.reversed(),
-            _ => {}
-        }
-    }
+    let course = args.course.load()?;
     if args.laps == 0 {
         anyhow::bail!("--laps must be at least 1");
     }
