@@ -12,6 +12,7 @@
 //! | [`course`] | centreline import (CSV, GPX, segment TOML), 1 m resampling, curvature, grade, projection |
 //! | [`sim`] | simulation state, the Adams-Bashforth integrator, one step, lap and maneuver runners |
 //! | [`quasi`] | the source paper's quasi-dynamic method and its tables |
+//! | [`files`] | writing result files whole (beside, then renamed) |
 //! | [`parallel`] | deterministic parallel map over indices (crossbeam scoped threads) |
 //! | [`record`] | recorders: the Rerun writer thread, CSV, null; the signal list |
 //! | [`calib`] | `tracksim calibrate`: the fit of the unknown course and vehicle parameters against Table 1 |
@@ -25,6 +26,7 @@
 pub mod calib;
 pub mod cli;
 pub mod course;
+pub mod files;
 pub mod parallel;
 pub mod plot;
 pub mod quasi;

@@ -112,7 +112,7 @@ pub fn run(vehicle: &VehicleSource, args: &TuneArgs) -> anyhow::Result<()> {
         .map_or("<tune output>".to_string(), |p| p.display().to_string());
     let written = DriverFile::parse(&name, &text)?;
     match &args.out {
-        Some(p) => std::fs::write(p, &text)
+        Some(p) => crate::files::write_replacing(p, text.as_bytes())
             .map_err(|e| anyhow::anyhow!("{}: cannot write driver file: {e}", p.display()))?,
         None if !args.json => print!("{text}"),
         None => {}

@@ -495,13 +495,10 @@ pub fn write_memory_recordings(
                 message: e.to_string(),
             }
         })?;
-    let tmp = path.with_extension("rrd.tmp");
-    let io = |e: std::io::Error| RecordError::Write {
+    crate::files::write_replacing(path, &bytes).map_err(|e| RecordError::Write {
         path: path.to_path_buf(),
         message: e.to_string(),
-    };
-    std::fs::write(&tmp, &bytes).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)?;
+    })?;
     Ok(bytes.len() as u64)
 }
 
