@@ -12,6 +12,11 @@ pub fn default_threads() -> usize {
         .unwrap_or(1)
 }
 
+/// The asked thread count, or [`default_threads`] when none was asked.
+pub fn threads_or_default(asked: Option<usize>) -> usize {
+    asked.unwrap_or_else(default_threads)
+}
+
 /// `(0..n).map(f)` on up to `threads` scoped threads. Items are handed out one at a time from a
 /// shared counter, so uneven items (a slow lap, an expensive table row) balance themselves.
 pub fn map<T: Send>(n: usize, threads: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {

@@ -5,8 +5,7 @@
 use tracksim::calib::{summary, Column};
 use tracksim::course::Course;
 use tracksim::quasi::paper::table1;
-use tracksim::quasi::{quasi_table, QuasiModel, Start, TableResolution};
-use tracksim::units::kph_to_mps;
+use tracksim::quasi::{quasi_table, QuasiModel, Start};
 use tracksim::vehicle::model::Vehicle;
 
 const VEHICLE: &str = include_str!("../calibration/bradley-m2a2.toml");
@@ -35,15 +34,7 @@ fn the_calibration_still_fits_table1_speeds_and_fuel() {
     let surface = v.surface(&v.default_surface).unwrap();
     let paper = table1();
     let targets: Vec<f64> = paper.iter().map(|r| r.target_kph).collect();
-    let m = QuasiModel::build(
-        &v,
-        &surface,
-        &course,
-        kph_to_mps(50.0),
-        &TableResolution::default(),
-        2,
-    )
-    .unwrap();
+    let m = QuasiModel::for_targets(&v, &surface, &course, &targets, 2).unwrap();
     let t = quasi_table(&m, &course, &targets, Start::Standing).unwrap();
     let e = summary(&t.rows, &paper);
     // fitted columns: the 2 % on both average speeds is met

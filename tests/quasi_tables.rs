@@ -189,16 +189,9 @@ fn quasi_laps_never_exceed_the_target_and_account_for_every_metre() {
     let v = Vehicle::bradley().unwrap();
     let surface = v.surface(&v.default_surface).unwrap();
     let course = Course::builtin("munson").unwrap();
-    let m = QuasiModel::build(
-        &v,
-        &surface,
-        &course,
-        kph_to_mps(30.0),
-        &TableResolution::default(),
-        2,
-    )
-    .unwrap();
-    let t = quasi_table(&m, &course, &[20.0, 30.0], Start::Standing).unwrap();
+    let targets = [20.0, 30.0];
+    let m = QuasiModel::for_targets(&v, &surface, &course, &targets, 2).unwrap();
+    let t = quasi_table(&m, &course, &targets, Start::Standing).unwrap();
     for row in &t.rows {
         for lap in &row.laps {
             let vmax = lap.profile.iter().map(|p| p.speed_mps).fold(0.0, f64::max);

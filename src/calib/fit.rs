@@ -21,8 +21,7 @@ use super::params::{
 };
 use crate::course::Course;
 use crate::quasi::paper::PaperRow;
-use crate::quasi::{quasi_table, QuasiModel, QuasiRow, Start, TableResolution};
-use crate::units::kph_to_mps;
+use crate::quasi::{quasi_table, QuasiModel, QuasiRow, Start};
 use crate::vehicle::model::Vehicle;
 
 /// Scan points of a one-parameter block before refinement.
@@ -138,16 +137,8 @@ impl<'a> Model<'a> {
             .surface(&v.default_surface)
             .map_err(|e| FitError::Vehicle(e.to_string()))?;
         let targets: Vec<f64> = self.paper.iter().map(|r| r.target_kph).collect();
-        let v_max = targets.iter().copied().fold(0.0, f64::max);
-        let model = QuasiModel::build(
-            &v,
-            &surface,
-            &course,
-            kph_to_mps(v_max),
-            &TableResolution::default(),
-            self.threads,
-        )
-        .map_err(|e| FitError::Quasi(e.to_string()))?;
+        let model = QuasiModel::for_targets(&v, &surface, &course, &targets, self.threads)
+            .map_err(|e| FitError::Quasi(e.to_string()))?;
         let table = quasi_table(&model, &course, &targets, Start::Standing)
             .map_err(|e| FitError::Quasi(e.to_string()))?;
         Ok(Evaluation {

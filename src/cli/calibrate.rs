@@ -83,9 +83,7 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
         course,
     };
     let paper = table1();
-    let threads = args
-        .threads
-        .unwrap_or_else(crate::parallel::default_threads);
+    let threads = crate::parallel::threads_or_default(args.threads);
     let mut model = Model::new(&inputs, &paper, threads);
     let bar = indicatif::ProgressBar::new_spinner();
     bar.set_message(

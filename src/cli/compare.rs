@@ -16,14 +16,14 @@ use super::{print_json, VehicleSource};
 use crate::course::Course;
 use crate::plot::{write_compare_plots, ComparePlotData};
 use crate::quasi::paper::{PaperRow, Side};
-use crate::quasi::{quasi_table, QuasiModel, QuasiRow, Start, TableResolution};
+use crate::quasi::{quasi_table, QuasiModel, QuasiRow, Start};
 use crate::record::{
     write_memory_recordings, MemoryRecording, RerunOptions, RerunRecorder, DEFAULT_RECORD_RATE_HZ,
 };
 use crate::sim::breakdown::FuelBreakdown;
 use crate::sim::lap::{run_lap, LapOptions, LapReport};
 use crate::sim::state::idx;
-use crate::units::{kph_to_mps, mps_to_kph};
+use crate::units::mps_to_kph;
 use crate::vehicle::model::Vehicle;
 
 /// The bare command's recording.
@@ -285,20 +285,10 @@ pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
             );
         }
     }
-    let threads = args
-        .threads
-        .unwrap_or_else(crate::parallel::default_threads);
+    let threads = crate::parallel::threads_or_default(args.threads);
     let surface = v.surface(&v.default_surface)?;
-    let v_max = targets.iter().copied().fold(0.0, f64::max);
     let tq = std::time::Instant::now();
-    let model = QuasiModel::build(
-        &v,
-        &surface,
-        &course,
-        kph_to_mps(v_max),
-        &TableResolution::default(),
-        threads,
-    )?;
+    let model = QuasiModel::for_targets(&v, &surface, &course, &targets, threads)?;
     let quasi = quasi_table(&model, &course, &targets, Start::Standing)?;
     let quasi_s = tq.elapsed().as_secs_f64();
 

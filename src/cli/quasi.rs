@@ -5,8 +5,7 @@ use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
 
 use super::course_arg::{parse_speeds, CourseArgs, Speeds, TABLE1_SPEEDS};
 use super::{print_json, VehicleSource};
-use crate::quasi::{quasi_table, QuasiModel, QuasiTable, Start, TableResolution};
-use crate::units::kph_to_mps;
+use crate::quasi::{quasi_table, QuasiModel, QuasiTable, Start};
 use crate::vehicle::model::Vehicle;
 
 /// How the quasi lap starts.
@@ -62,19 +61,9 @@ pub fn run(vehicle: &VehicleSource, args: &QuasiArgs) -> anyhow::Result<()> {
     let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
     let course = args.course.load()?;
     let speeds: Vec<f64> = args.speeds.0.clone();
-    let v_max = speeds.iter().copied().fold(0.0, f64::max);
     let surface = v.surface(&v.default_surface)?;
-    let threads = args
-        .threads
-        .unwrap_or_else(crate::parallel::default_threads);
-    let model = QuasiModel::build(
-        &v,
-        &surface,
-        &course,
-        kph_to_mps(v_max),
-        &TableResolution::default(),
-        threads,
-    )?;
+    let threads = crate::parallel::threads_or_default(args.threads);
+    let model = QuasiModel::for_targets(&v, &surface, &course, &speeds, threads)?;
     let table = quasi_table(&model, &course, &speeds, args.start.into())?;
     let rep = QuasiReport {
         table: &table,

@@ -63,4 +63,23 @@ impl<'v> QuasiModel<'v> {
             recovery,
         })
     }
+
+    /// [`QuasiModel::build`] at the default resolution, covering the highest of `targets_kph`.
+    pub fn for_targets(
+        vehicle: &'v Vehicle,
+        surface: &Surface,
+        course: &Course,
+        targets_kph: &[f64],
+        threads: usize,
+    ) -> Result<Self, SimError> {
+        let v_max_kph = targets_kph.iter().copied().fold(0.0, f64::max);
+        Self::build(
+            vehicle,
+            surface,
+            course,
+            crate::units::kph_to_mps(v_max_kph),
+            &TableResolution::default(),
+            threads,
+        )
+    }
 }
