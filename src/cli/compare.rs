@@ -11,7 +11,7 @@ use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
 use serde::Serialize;
 
 use super::course_arg::{parse_speeds, CourseArgs, Speeds, TABLE1_SPEEDS};
-use super::record_run::RunRecorder;
+use super::record_run::{course_geometry, RunRecorder};
 use super::{print_json, VehicleSource};
 use crate::course::Course;
 use crate::plot::{write_compare_plots, ComparePlotData};
@@ -198,9 +198,7 @@ fn dynamic_lap(
         Some(hz) => {
             let name = format!("{} dynamic lap {target} km/h", course.name());
             let (r, storage) = RerunRecorder::to_memory(&name, RerunOptions::default())?;
-            let geometry: Vec<[f64; 3]> = (0..course.sample_count())
-                .map(|i| [course.x_m()[i], course.y_m()[i], course.z_m()[i]])
-                .collect();
+            let geometry = course_geometry(course);
             Some((
                 RunRecorder::with_recorder(
                     Box::new(r),
@@ -230,12 +228,7 @@ fn dynamic_lap(
             next_m += course.spacing_m();
         }
         if let Some((r, _)) = rec.as_mut() {
-            let z = if d.station_m.is_finite() {
-                drivers::PathPreview::point_at(course, d.station_m).z_m
-            } else {
-                0.0
-            };
-            r.step(sim, s, d, z);
+            r.step_on(sim, s, d, course);
         }
     });
     let recording = match rec {

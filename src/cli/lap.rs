@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::course_arg::CourseArgs;
-use super::record_run::{RecordTarget, RunRecorder};
+use super::record_run::{course_geometry, RecordTarget, RunRecorder};
 use super::{print_json, VehicleSource};
 use crate::sim::driver_file::DriverFile;
 use crate::sim::lap::{run_lap, LapOptions, LapReport};
@@ -66,9 +66,7 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
         realtime: args.realtime,
         ..LapOptions::default()
     };
-    let geometry: Vec<[f64; 3]> = (0..course.sample_count())
-        .map(|i| [course.x_m()[i], course.y_m()[i], course.z_m()[i]])
-        .collect();
+    let geometry = course_geometry(&course);
     let target = RecordTarget {
         rrd: args.rrd.clone(),
         connect: args.connect.clone(),
@@ -79,12 +77,7 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
     let mut rec = RunRecorder::open(&target, &v, &name, &geometry, course.is_closed(), opts.dt_s)?;
     let wall = std::time::Instant::now();
     let result = run_lap(&v, &course, args.speed_kph, &opts, &mut |sim, s, d| {
-        let z = if d.station_m.is_finite() {
-            drivers::PathPreview::point_at(&course, d.station_m).z_m
-        } else {
-            0.0
-        };
-        rec.step(sim, s, d, z)
+        rec.step_on(sim, s, d, &course)
     });
     let wall_s = wall.elapsed().as_secs_f64();
     if let Err(e) = &result {

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use drivers::DriverTelemetry;
 
+use crate::course::Course;
 use crate::record::{
     CsvRecorder, Decimator, EventLevel, Footprint, NullRecorder, Pose2, Recorder, RerunOptions,
     RerunRecorder, RunMeta,
@@ -14,6 +15,13 @@ use crate::sim::run::Simulation;
 use crate::sim::signals::{fill_row, plant_signal_set, N_SIGNALS};
 use crate::sim::state::idx;
 use crate::vehicle::model::Vehicle;
+
+/// A course's samples as (east, north, elevation) points, m: the geometry a recording shows.
+pub fn course_geometry(course: &Course) -> Vec<[f64; 3]> {
+    (0..course.sample_count())
+        .map(|i| [course.x_m()[i], course.y_m()[i], course.z_m()[i]])
+        .collect()
+}
 
 /// Where a run's signals go.
 #[derive(Debug, Clone, Default)]
@@ -94,6 +102,35 @@ impl RunRecorder {
 
     /// Records one step (decimated) and the events it carries (range shifts).
     pub fn step(&mut self, sim: &Simulation<'_>, s: &StepSignals, d: &DriverTelemetry, z_m: f64) {
+        self.step_with(sim, s, d, || z_m)
+    }
+
+    /// [`RunRecorder::step`] on `course`: the hull's elevation is looked up at the driver's
+    /// station only for the steps the decimator records.
+    pub fn step_on(
+        &mut self,
+        sim: &Simulation<'_>,
+        s: &StepSignals,
+        d: &DriverTelemetry,
+        course: &Course,
+    ) {
+        self.step_with(sim, s, d, || {
+            if d.station_m.is_finite() {
+                drivers::PathPreview::point_at(course, d.station_m).z_m
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// [`RunRecorder::step`] with the elevation computed by `z_m` only when the step is recorded.
+    fn step_with(
+        &mut self,
+        sim: &Simulation<'_>,
+        s: &StepSignals,
+        d: &DriverTelemetry,
+        z_m: impl FnOnce() -> f64,
+    ) {
         let t = sim.state.t;
         if self.last_range.is_some_and(|r| r != s.range) {
             let name = &sim.plant.vehicle.transmission.network.ranges[s.range].name;
@@ -117,7 +154,7 @@ impl RunRecorder {
                 Pose2 {
                     x: y[idx::X],
                     y: y[idx::Y],
-                    z: z_m,
+                    z: z_m(),
                     heading: y[idx::HEADING],
                 },
                 &self.row,
