@@ -33,20 +33,11 @@ fn run(seed: u64, n: usize, mode: Mode, scale: f64, position_sd: f64) {
             failures.push(format!("case {case}: {e}\n  input: {input:?}"));
         }
     }
-    eprintln!(
-        "position {mode:?} seed {seed}: {n} cases, worst re-plan duration error {worst:e}, {} failures",
-        failures.len()
-    );
-    assert!(
-        failures.is_empty(),
-        "{} of {n} failed, first ones:\n{}",
-        failures.len(),
-        failures
-            .iter()
-            .take(8)
-            .cloned()
-            .collect::<Vec<_>>()
-            .join("\n")
+    assert_no_failures(
+        &format!("position {mode:?} seed {seed}"),
+        n,
+        worst,
+        &failures,
     );
 }
 

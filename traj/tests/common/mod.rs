@@ -460,3 +460,23 @@ pub fn check_replan(input: &Input, traj: &Trajectory, gen: &mut Gen) -> Result<f
     }
     Ok(err)
 }
+
+/// Prints a random suite's summary (`what`: interface, mode and seed) and fails the test with
+/// the first failures if there are any.
+pub fn assert_no_failures(what: &str, n: usize, worst_replan: f64, failures: &[String]) {
+    eprintln!(
+        "{what}: {n} cases, worst re-plan duration error {worst_replan:e}, {} failures",
+        failures.len()
+    );
+    assert!(
+        failures.is_empty(),
+        "{} of {n} failed, first ones:\n{}",
+        failures.len(),
+        failures
+            .iter()
+            .take(8)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+}
