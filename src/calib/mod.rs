@@ -10,6 +10,7 @@
 //! gives their errors against Table 1, and the level top speed (61 km/h, FM 3-22.1) is kept as
 //! an out-of-sample check on the vehicle.
 
+pub mod diagnose;
 pub mod fit;
 pub mod params;
 

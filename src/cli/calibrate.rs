@@ -5,13 +5,18 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
+use super::course_arg::{parse_speeds, TABLE1_SPEEDS};
+use super::tune::tuned_driver;
 use super::{print_json, VehicleSource};
+use crate::calib::diagnose::{diagnose, Diagnosis, MARGINAL_MAX_TARGET_KPH};
 use crate::calib::params::{FileKind, Param, PARAMS};
 use crate::calib::{fit, summary, ErrorSummary, FitResult, Inputs, Model};
 use crate::course::builtin::MUNSON;
 use crate::quasi::paper::table1;
+use crate::sim::driver_file::PID_FOLLOWER_TOML;
 use crate::sim::performance::max_speed_kph;
 use crate::vehicle::model::Vehicle;
+use drivers::TuningRule;
 
 /// Options of `tracksim calibrate`.
 #[derive(Debug, Clone, Args)]
@@ -39,6 +44,7 @@ pub struct CalibrateArgs {
 struct CalibrationReport {
     parameters: Vec<ParamReport>,
     errors: ErrorSummary,
+    diagnosis: Diagnosis,
     top_speed_kph: f64,
     evaluations: usize,
     wall_time_s: f64,
@@ -129,15 +135,37 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
             fitted: result.fitted[i],
         })
         .collect();
-    let rep = CalibrationReport {
+    let mut rep = CalibrationReport {
         parameters,
         errors,
+        diagnosis: diagnose(&result.evaluation.rows, &paper),
         top_speed_kph: top,
         evaluations: result.evaluations,
         wall_time_s: wall.elapsed().as_secs_f64(),
         rows: result.evaluation.rows.clone(),
         written: written.clone(),
     };
+    // The speed-loop gains depend on the resistances and the accessory load the fit changed:
+    // the relay tests are rerun on the calibrated vehicle (the embedded driver file's gains,
+    // measured on the estimates, limit-cycle on it at 40 km/h).
+    let dname = "pid-follower.toml";
+    let dpath = args.out.join(dname);
+    let speeds = parse_speeds(TABLE1_SPEEDS).expect("the Table 1 speeds parse");
+    let command = format!(
+        "tracksim --vehicle {} tune --speeds {TABLE1_SPEEDS} --rule {}",
+        args.out.join(&vname).display(),
+        TuningRule::default().name()
+    );
+    let (_, dtext, _) = tuned_driver(
+        &v,
+        PID_FOLLOWER_TOML,
+        &speeds.0,
+        TuningRule::default(),
+        &command,
+        &dpath.display().to_string(),
+    )?;
+    write(&dpath, &dtext)?;
+    rep.written.push(dpath.display().to_string());
     let md = markdown(&rep);
     let rp = args.out.join("fit-report.md");
     write(&rp, &md)?;
@@ -167,7 +195,7 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
         return print_json(&rep);
     }
     print!("{md}");
-    println!("written: {}, {}", written.join(", "), rp.display());
+    println!("written: {}, {}", rep.written.join(", "), rp.display());
     Ok(())
 }
 
@@ -214,5 +242,45 @@ fn markdown(r: &CalibrationReport) -> String {
          {} model evaluations in {:.1} s.\n",
         e.no_steer_speed_max_pct, e.steer_speed_max_pct, e.no_steer_fuel_max_pct, e.steer_fuel_max_pct, e.steer_delta_max_points, r.top_speed_kph, r.evaluations, r.wall_time_s
     ));
+    s.push_str(&diagnosis_markdown(&r.diagnosis));
+    s.push_str(
+        "\nThe speed-loop gains were re-measured on the calibrated vehicle (relay tests, `pid-follower.toml` \
+         in this folder): run the dynamic laps with `--driver` pointing at it.\n",
+    );
+    s
+}
+
+fn diagnosis_markdown(d: &Diagnosis) -> String {
+    use crate::calib::diagnose::{Marginal, Shape};
+    let m = |x: Option<Marginal>| match x {
+        Some(x) => format!("{:.2} ({:.1}-{:.1} km/h)", x.l_per_km, x.from_kph, x.to_kph),
+        None => "-".into(),
+    };
+    let steer = |s: &Shape| match s.steering_l_per_100km {
+        Some(x) => format!("{x:.1}"),
+        None => "-".into(),
+    };
+    let mut s = format!(
+        "\n## Where the fit stops (src/calib/diagnose.rs)\n\n\
+         | W/O-steer column, targets up to {MARGINAL_MAX_TARGET_KPH:.0} km/h | model | paper |\n|---|---|---|\n\
+         | marginal fuel cost ΔF/ΔV at the low end, L/km | {} | {} |\n\
+         | marginal fuel cost ΔF/ΔV at the high end, L/km | {} | {} |\n\
+         | steering fuel where turns do not slow the vehicle, L/100 km | {} | {} |\n",
+        m(d.model.marginal_low),
+        m(d.paper.marginal_low),
+        m(d.model.marginal_high),
+        m(d.paper.marginal_high),
+        steer(&d.model),
+        steer(&d.paper)
+    );
+    s.push_str(
+        "\nF is the fuel rate (L/h) at the average speed V. A constant marginal cost means F = a + b·V: the \
+         accessory load sets `a`, c_rr0 and its slope set `b`. A marginal cost that rises with speed comes \
+         from what grows faster than V: aero, the c_rr slope, and engine speed rising with power (friction \
+         ∝ n², fan ∝ n³), which the fuel block does not hold. Where the model's rises and the paper's does not, \
+         no value of the fuel block meets the whole column. The steering fuel is, to first order, eq. 8's \
+         moment times the heading change per lap, the same at every speed: its ratio to the paper's is the \
+         missing turning moment or turning.\n",
+    );
     s
 }

@@ -80,6 +80,25 @@ fn command_line(args: &TuneArgs) -> String {
     c
 }
 
+/// Relay-tests the speed loop of `v` at `speeds` (km/h) and writes the driver file: `input`'s
+/// other tables, the measured schedule, `rule`, and `command` in the header. The text is parsed
+/// back (as `name`) before it is returned: what we write must read back, or a lap would refuse
+/// it. Returns the schedule, the text and the parsed file.
+pub(crate) fn tuned_driver(
+    v: &Vehicle,
+    input: &str,
+    speeds: &[f64],
+    rule: TuningRule,
+    command: &str,
+    name: &str,
+) -> anyhow::Result<(Vec<SchedulePoint>, String, DriverFile)> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let schedule = tune_schedule(v, speeds, LapOptions::default().dt_s, threads)?;
+    let text = write_driver_file(input, &schedule, rule, command);
+    let parsed = DriverFile::parse(name, &text)?;
+    Ok((schedule, text, parsed))
+}
+
 /// Runs the command.
 pub fn run(vehicle: &VehicleSource, args: &TuneArgs) -> anyhow::Result<()> {
     let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
@@ -102,15 +121,18 @@ pub fn run(vehicle: &VehicleSource, args: &TuneArgs) -> anyhow::Result<()> {
             args.speeds
         );
     }
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let schedule = tune_schedule(&v, &args.speeds, LapOptions::default().dt_s, threads)?;
-    let text = write_driver_file(&input, &schedule, args.rule, &command_line(args));
-    // What we write must read back: the lap would refuse it otherwise.
     let name = args
         .out
         .as_ref()
         .map_or("<tune output>".to_string(), |p| p.display().to_string());
-    let written = DriverFile::parse(&name, &text)?;
+    let (schedule, text, written) = tuned_driver(
+        &v,
+        &input,
+        &args.speeds,
+        args.rule,
+        &command_line(args),
+        &name,
+    )?;
     match &args.out {
         Some(p) => crate::files::write_replacing(p, text.as_bytes())
             .map_err(|e| anyhow::anyhow!("{}: cannot write driver file: {e}", p.display()))?,
