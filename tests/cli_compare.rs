@@ -124,3 +124,37 @@ fn bad_speeds_and_folders_are_named() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/course.toml"));
 }
+
+#[test]
+fn the_calibrated_set_with_its_own_driver_file_keeps_40_kph_near_the_quasi_lap() {
+    // With the embedded driver file (gains measured on the estimates) the calibrated vehicle's
+    // speed loop limit-cycled at 40 km/h, throttle against brake: +14.8 % fuel over the quasi
+    // lap. The calibrated driver file (relay tests on the calibrated vehicle) removes it.
+    let v = json(&[
+        "--vehicle",
+        "calibration/bradley-m2a2.toml",
+        "compare",
+        "--course",
+        "calibration/munson.toml",
+        "--driver",
+        "calibration/pid-follower.toml",
+        "--speeds",
+        "40",
+        "--json",
+    ]);
+    let row = &v["rows"][0];
+    let dynamic = row["dynamic"]["fuel_l_per_100km"].as_f64().unwrap();
+    let quasi = row["quasi_steer"]["fuel_l_per_100km"].as_f64().unwrap();
+    let diff = dynamic / quasi - 1.0;
+    assert!(diff.abs() < 0.10, "dynamic {dynamic} vs quasi {quasi}");
+    let out = tracksim(&[
+        "compare",
+        "--speeds",
+        "20",
+        "--driver",
+        "/no/such/driver.toml",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("/no/such/driver.toml"), "{err}");
+}

@@ -4,7 +4,7 @@
 //! quasi-dynamic profile overlaid on the course-distance timeline; optional PNG plots.
 
 use std::path::PathBuf;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use clap::Args;
 use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
@@ -21,6 +21,7 @@ use crate::record::{
     write_memory_recordings, MemoryRecording, RerunOptions, RerunRecorder, DEFAULT_RECORD_RATE_HZ,
 };
 use crate::sim::breakdown::FuelBreakdown;
+use crate::sim::driver_file::DriverFile;
 use crate::sim::lap::{run_lap, LapOptions, LapReport};
 use crate::sim::state::idx;
 use crate::units::mps_to_kph;
@@ -52,6 +53,11 @@ pub struct CompareArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// Driver file (TOML) for the dynamic laps: lateral and speed-planning parameters and the
+    /// speed-loop gain schedule. Default: the embedded drivers/pid-follower.toml, tuned for the
+    /// embedded vehicle; a calibrated vehicle needs its own (`tracksim calibrate` writes one).
+    #[arg(long, value_name = "FILE")]
+    pub driver: Option<PathBuf>,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -70,6 +76,7 @@ impl CompareArgs {
             record_hz: DEFAULT_RECORD_RATE_HZ,
             plots: None,
             threads: None,
+            driver: None,
             json: false,
         }
     }
@@ -186,11 +193,13 @@ fn dynamic_lap(
     target: f64,
     quasi: &QuasiRow,
     record_hz: Option<f64>,
+    driver: &Arc<DriverFile>,
 ) -> anyhow::Result<LapRun> {
     let wall = std::time::Instant::now();
     // Standing start, as the quasi lap: from rest on the start line, one lap.
     let opts = LapOptions {
         run_in_m: 0.0,
+        driver: Arc::clone(driver),
         ..LapOptions::default()
     };
     let density = v.engine.fuel_density_kg_per_l();
@@ -278,6 +287,7 @@ pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
             );
         }
     }
+    let driver = Arc::new(super::lap::load_driver(args.driver.as_deref())?);
     let threads = crate::parallel::threads_or_default(args.threads);
     let surface = v.surface(&v.default_surface)?;
     let tq = std::time::Instant::now();
@@ -300,7 +310,7 @@ pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
     let record_hz = args.rrd.as_ref().map(|_| args.record_hz);
     let failures = Mutex::new(Vec::new());
     let laps = crate::parallel::map(targets.len(), threads, |i| {
-        let r = dynamic_lap(&v, &course, targets[i], &quasi.rows[i], record_hz);
+        let r = dynamic_lap(&v, &course, targets[i], &quasi.rows[i], record_hz, &driver);
         bar.inc(1);
         bar.set_message(format!("{} km/h done", targets[i]));
         if let Err(e) = &r {
