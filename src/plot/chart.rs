@@ -30,6 +30,8 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// How it is drawn.
     pub style: SeriesStyle,
+    /// Palette index of its colour; `None`: its position in the chart's series.
+    pub color_index: Option<usize>,
 }
 
 impl Series {
@@ -39,6 +41,7 @@ impl Series {
             name: name.into(),
             points,
             style: SeriesStyle::Line,
+            color_index: None,
         }
     }
 
@@ -48,6 +51,7 @@ impl Series {
             name: name.into(),
             points,
             style: SeriesStyle::Dashed,
+            color_index: None,
         }
     }
 
@@ -57,7 +61,14 @@ impl Series {
             name: name.into(),
             points,
             style: SeriesStyle::Markers,
+            color_index: None,
         }
+    }
+
+    /// The same series drawn in palette colour `i` (so related series can share a colour).
+    pub fn with_color(mut self, i: usize) -> Self {
+        self.color_index = Some(i);
+        self
     }
 
     fn finite(&self) -> impl Iterator<Item = (f64, f64)> + Clone + '_ {
@@ -118,8 +129,8 @@ const LINE_PX: u32 = 2;
 const DASH_PX: u32 = 10;
 const DASH_GAP_PX: u32 = 6;
 /// Series colours in order (colour-blind-safe Okabe-Ito palette, without its yellow, which is
-/// hard to see on white).
-const PALETTE: [RGBColor; 7] = [
+/// hard to see on white, plus a mid grey so Table 1's eight targets get eight colours).
+const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -127,6 +138,7 @@ const PALETTE: [RGBColor; 7] = [
     RGBColor(86, 180, 233),
     RGBColor(230, 159, 0),
     RGBColor(0, 0, 0),
+    RGBColor(128, 128, 128),
 ];
 
 impl Chart {
@@ -322,7 +334,7 @@ where
         .draw()
         .map_err(e)?;
     for (i, s) in series.iter().enumerate() {
-        let color = series_color(i);
+        let color = series_color(s.color_index.unwrap_or(i));
         let line = color.stroke_width(LINE_PX);
         let ann = match s.style {
             SeriesStyle::Line => ctx.draw_series(LineSeries::new(s.finite(), line)),

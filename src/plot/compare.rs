@@ -70,9 +70,10 @@ pub fn write_compare_plots(dir: &Path, d: &ComparePlotData) -> Result<Vec<PathBu
         ],
     )?;
     let mut series = Vec::new();
-    for (name, q, dy) in &d.speed_profiles {
-        series.push(Series::dashed(format!("{name} quasi"), q.clone()));
-        series.push(Series::line(format!("{name} dynamic"), dy.clone()));
+    // one colour per target: its quasi profile dashed, its dynamic lap solid
+    for (i, (name, q, dy)) in d.speed_profiles.iter().enumerate() {
+        series.push(Series::dashed(format!("{name} quasi"), q.clone()).with_color(i));
+        series.push(Series::line(format!("{name} dynamic"), dy.clone()).with_color(i));
     }
     line_chart(
         &paths[2],
