@@ -30,6 +30,10 @@ pub struct LapArgs {
     /// Rerun default, rerun+http://127.0.0.1:9876/proxy; start a viewer with `rerun`).
     #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = rerun::DEFAULT_CONNECT_URL)]
     pub connect: Option<String>,
+    /// Write every signal as CSV (one row per recorded step, a header naming each signal with its
+    /// unit) to this file instead of a Rerun recording.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["rrd", "connect"])]
+    pub csv: Option<PathBuf>,
     /// Pace the simulation to the wall clock, so a person can watch the driver work.
     #[arg(long)]
     pub realtime: bool,
@@ -70,8 +74,8 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
     let target = RecordTarget {
         rrd: args.rrd.clone(),
         connect: args.connect.clone(),
+        csv: args.csv.clone(),
         rate_hz: args.record_hz,
-        ..RecordTarget::default()
     };
     let name = format!("{} lap {} km/h", course.name(), args.speed_kph);
     let mut rec = RunRecorder::open(&target, &v, &name, &geometry, course.is_closed(), opts.dt_s)?;

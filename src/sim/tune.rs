@@ -138,13 +138,19 @@ pub fn speed_loop_gains(
     })
 }
 
-/// Grades (fractions) of the relay tests behind one schedule entry: level and two mild climbs,
-/// inside the Munson loop's -1.4 ... +1.7 % (courses/munson.toml).
-pub const TUNE_GRADES: [f64; 3] = [0.0, 0.01, 0.02];
+/// Grades (fractions) of the relay tests behind one schedule entry: level and climbs up to 6 %,
+/// covering the Munson stand-in's -1.4 ... +1.7 % and its 4.7 % hill (courses/munson.toml) and
+/// the calibrated course's grades (x3.58, calibration/munson.toml: most climbs within 6 %). With
+/// only 0/+1/+2 % the calibrated vehicle's gains at 35-40 km/h came from a level-road regime and
+/// the lap oscillated on the calibrated climbs (±2 km/h at 35 km/h).
+pub const TUNE_GRADES: [f64; 5] = [0.0, 0.01, 0.02, 0.04, 0.06];
 
 /// The speed loop's ultimate gain at `speed_kph` for a lap: the relay test on each of
-/// [`TUNE_GRADES`] (default surface), keeping the one with the smallest `Ku`, i.e. the least gain
-/// margin. Why: the loop's plant changes regime where the ratio reaches the top of range 3 (the
+/// [`TUNE_GRADES`] (default surface), keeping the smallest `Ku` (the least gain margin) and the
+/// longest `Tu` (the slowest mode, which sets the integral and derivative times: an integral time
+/// from the fastest test, 0.4 s at 40 km/h, wound the throttle from 0 to 1 and back every ~7 s on
+/// a calibrated climb, where the engine must spin up 900 rpm before power follows). Why the
+/// smallest `Ku`: the loop's plant changes regime where the ratio reaches the top of range 3 (the
 /// engine leaves its command schedule and the governor droop sets its torque). On level ground at
 /// 30 km/h the relay sees only that regime (Ku 7.4, Tu 0.53 s); a lap also climbs, where the
 /// ratio loop is active and the ultimate gain is 4x lower (Ku 1.8 at +1 %), so gains from the level
@@ -161,14 +167,17 @@ pub fn robust_speed_loop_gains(
         surface,
     };
     let mut best = speed_loop_gains(vehicle, at(TUNE_GRADES[0]), speed_kph, dt_s, None)?;
+    let mut tu_max = best.tu;
     for &g in &TUNE_GRADES[1..] {
         let mps = crate::units::kph_to_mps(speed_kph);
         if let Some(ug) = relay_speed_loop(vehicle, at(g), mps, dt_s)? {
+            tu_max = tu_max.max(ug.tu);
             if ug.ku < best.ku {
                 best = ug;
             }
         }
     }
+    best.tu = tu_max;
     Ok(best)
 }
 
