@@ -73,17 +73,21 @@ fn tune_writes_a_driver_file_that_lap_reads_back_with_the_same_gains() {
         (
             d.schedule[0].ku,
             d.schedule[0].tu,
+            d.schedule[0].tu_slowest,
             d.schedule[0].bias_throttle
         ),
-        (ug.ku, ug.tu, ug.bias_throttle)
+        (ug.ku, ug.tu, Some(ug.tu_slowest), ug.bias_throttle)
     );
+    // ... and the slowest period of them, never shorter than the least-Ku test's own
+    assert!(ug.tu_slowest >= ug.tu);
 
     // A lap at a scheduled speed uses those values and the Pessen gains of them, no relay.
     let r = lap_json(f, "20");
     let sl = &r["speed_loop"];
     assert_eq!(sl["source"], "schedule");
     assert_eq!(sl["rule"], "pessen");
-    let g = TuningRule::Pessen.gains(ug.ku, ug.tu);
+    let g = TuningRule::Pessen.gains_with_periods(ug.ku, ug.tu_slowest, ug.tu);
+    assert_eq!(sl["tu_slowest_s"].as_f64().unwrap(), ug.tu_slowest);
     assert_eq!(sl["ku"].as_f64().unwrap(), ug.ku);
     assert_eq!(sl["kp"].as_f64().unwrap(), g.kp);
     assert_eq!(sl["ki"].as_f64().unwrap(), g.ki);

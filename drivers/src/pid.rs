@@ -78,14 +78,25 @@ impl TuningRule {
 
     /// The gains for ultimate gain `ku` and period `tu` (s).
     pub fn gains(self, ku: f64, tu: f64) -> PidGains {
-        match self {
-            TuningRule::Pessen => PidGains::pessen(ku, tu),
-            TuningRule::SomeOvershoot => PidGains::some_overshoot(ku, tu),
-            TuningRule::NoOvershoot => PidGains {
-                kp: 0.2 * ku,
-                ki: 0.4 * ku / tu,
-                kd: 0.066 * ku * tu,
-            },
+        self.gains_with_periods(ku, tu, tu)
+    }
+
+    /// The gains for ultimate gain `ku` with the integral time taken from period `tu_integral`
+    /// and the derivative time from `tu_derivative` (s). When one loop shows several ultimate
+    /// periods (relay tests in different regimes), the integral time must respect the slowest
+    /// mode and the derivative time the fastest; with one period this is [`TuningRule::gains`].
+    pub fn gains_with_periods(self, ku: f64, tu_integral: f64, tu_derivative: f64) -> PidGains {
+        // (Kp / Ku, Ki Tu / Ku, Kd / (Ku Tu)) of each rule: Kp, Kp / Ti and Kp Td with Ti and
+        // Td the rule's fractions of Tu
+        let (p, i, d) = match self {
+            TuningRule::Pessen => (0.7, 1.75, 0.105),
+            TuningRule::SomeOvershoot => (0.33, 0.66, 0.11),
+            TuningRule::NoOvershoot => (0.2, 0.4, 0.066),
+        };
+        PidGains {
+            kp: p * ku,
+            ki: i * ku / tu_integral,
+            kd: d * ku * tu_derivative,
         }
     }
 }
@@ -168,6 +179,28 @@ mod tests {
         // Ti = Kp/Ki = 0.4 Tu, Td = Kd/Kp = 0.15 Tu
         assert!((g.kp / g.ki - 1.6).abs() < 1e-12);
         assert!((g.kd / g.kp - 0.6).abs() < 1e-12);
+    }
+
+    #[test]
+    fn two_periods_split_the_integral_and_derivative_times() {
+        for r in TuningRule::ALL {
+            let (ku, tu) = (2.0, 1.5);
+            assert_eq!(r.gains(ku, tu), r.gains_with_periods(ku, tu, tu));
+            let slow = r.gains_with_periods(ku, 2.0 * tu, tu);
+            let one = r.gains(ku, tu);
+            assert_eq!(slow.kp, one.kp);
+            assert_eq!(slow.kd, one.kd);
+            assert!((slow.ki - 0.5 * one.ki).abs() < 1e-12, "{r:?}");
+            let fast_d = r.gains_with_periods(ku, tu, 0.5 * tu);
+            assert!((fast_d.kd - 0.5 * one.kd).abs() < 1e-12, "{r:?}");
+        }
+        // the no-overshoot rule: Kp 0.2 Ku, Ti 0.5 Tu, Td 0.33 Tu
+        let g = TuningRule::NoOvershoot.gains_with_periods(1.0, 2.0, 1.0);
+        assert!(
+            (g.kp - 0.2).abs() < 1e-12
+                && (g.ki - 0.2).abs() < 1e-12
+                && (g.kd - 0.066).abs() < 1e-12
+        );
     }
 
     #[test]

@@ -52,6 +52,7 @@ struct Row {
     speed_kph: f64,
     ku: f64,
     tu_s: f64,
+    tu_slowest_s: f64,
     bias_throttle: f64,
     kp: f64,
     ki: f64,
@@ -153,12 +154,12 @@ pub fn run(vehicle: &VehicleSource, args: &TuneArgs) -> anyhow::Result<()> {
             args.rule.name(),
             p.display()
         );
-        println!("  km/h      Ku     Tu s   bias      Kp      Ki      Kd");
+        println!("  km/h      Ku     Tu s  Tu slowest s   bias      Kp      Ki      Kd");
         for p in &schedule {
             let r = row(&written, p);
             println!(
-                "  {:4.0} {:7.4} {:8.3} {:6.3} {:7.4} {:7.4} {:7.4}",
-                r.speed_kph, r.ku, r.tu_s, r.bias_throttle, r.kp, r.ki, r.kd
+                "  {:4.0} {:7.4} {:8.3} {:13.3} {:6.3} {:7.4} {:7.4} {:7.4}",
+                r.speed_kph, r.ku, r.tu_s, r.tu_slowest_s, r.bias_throttle, r.kp, r.ki, r.kd
             );
         }
     }
@@ -169,12 +170,14 @@ fn row(d: &DriverFile, p: &SchedulePoint) -> Row {
     let g = d.speed_gains(crate::sim::tune::UltimateGain {
         ku: p.ku,
         tu: p.tu,
+        tu_slowest: p.tu_integral(),
         bias_throttle: p.bias_throttle,
     });
     Row {
         speed_kph: p.speed_kph,
         ku: p.ku,
         tu_s: p.tu,
+        tu_slowest_s: p.tu_integral(),
         bias_throttle: p.bias_throttle,
         kp: g.kp,
         ki: g.ki,

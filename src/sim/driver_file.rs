@@ -67,10 +67,21 @@ pub struct SchedulePoint {
     pub speed_kph: f64,
     /// Ultimate gain, throttle per m/s.
     pub ku: f64,
-    /// Ultimate period, s.
+    /// Ultimate period, s (of the test that gave `ku`; sets the derivative time).
     pub tu: f64,
+    /// Longest ultimate period of the relay tests at this speed, s (sets the integral time).
+    /// Absent in older files: then `tu`.
+    #[serde(default)]
+    pub tu_slowest: Option<f64>,
     /// Throttle that held the speed (relay bias).
     pub bias_throttle: f64,
+}
+
+impl SchedulePoint {
+    /// The period that sets the integral time, s.
+    pub fn tu_integral(&self) -> f64 {
+        self.tu_slowest.unwrap_or(self.tu)
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -144,6 +155,9 @@ impl DriverFile {
             e.positive("speed_kph", pt.speed_kph)?;
             e.positive("ku", pt.ku)?;
             e.positive("tu", pt.tu)?;
+            if let Some(t) = pt.tu_slowest {
+                e.in_range("tu_slowest", t, pt.tu, f64::INFINITY)?;
+            }
             e.in_range("bias_throttle", pt.bias_throttle, 0.0, 1.0)?;
         }
         let speeds: Vec<f64> = schedule.iter().map(|p| p.speed_kph).collect();
@@ -197,6 +211,7 @@ impl DriverFile {
             return Some(UltimateGain {
                 ku: b.ku,
                 tu: b.tu,
+                tu_slowest: b.tu_integral(),
                 bias_throttle: b.bias_throttle,
             });
         }
@@ -206,13 +221,14 @@ impl DriverFile {
         Some(UltimateGain {
             ku: lerp(a.ku, b.ku),
             tu: lerp(a.tu, b.tu),
+            tu_slowest: lerp(a.tu_integral(), b.tu_integral()),
             bias_throttle: lerp(a.bias_throttle, b.bias_throttle),
         })
     }
 
     /// The speed-loop PID gains for a measured or interpolated `ug`, by this file's rule.
     pub fn speed_gains(&self, ug: UltimateGain) -> PidGains {
-        self.rule.gains(ug.ku, ug.tu)
+        self.rule.gains_with_periods(ug.ku, ug.tu_slowest, ug.tu)
     }
 
     /// The follower's parameters at `target_mps` with speed-loop gains `speed_gains`.
@@ -269,6 +285,32 @@ mod tests {
         assert!((mid.tu - 0.5 * (a.tu + b.tu)).abs() < 1e-12);
     }
 
+    #[test]
+    fn the_integral_time_comes_from_the_slowest_period_and_old_files_fall_back_to_tu() {
+        let d = DriverFile::embedded();
+        let p = d.schedule[d.schedule.len() - 1];
+        let ts = p.tu_slowest.expect("tune writes tu_slowest");
+        assert!(
+            ts > p.tu,
+            "50 km/h: the relay tests disagree there ({ts} vs {})",
+            p.tu
+        );
+        let ug = d.ultimate_gain_at(p.speed_kph).unwrap();
+        let g = d.speed_gains(ug);
+        let one = d.rule.gains(p.ku, p.tu);
+        assert_eq!((g.kp, g.kd), (one.kp, one.kd));
+        assert!(g.ki < one.ki, "longer integral time, smaller Ki");
+        // a file without tu_slowest (written before it existed) uses tu for both
+        let old: String = PID_FOLLOWER_TOML
+            .lines()
+            .filter(|l| !l.starts_with("tu_slowest"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let o = DriverFile::parse("old.toml", &old).unwrap();
+        let g = o.speed_gains(o.ultimate_gain_at(p.speed_kph).unwrap());
+        assert_eq!((g.kp, g.ki, g.kd), (one.kp, one.ki, one.kd));
+    }
+
     fn with(from: &str, to: &str) -> String {
         assert!(PID_FOLLOWER_TOML.contains(from), "{from}");
         PID_FOLLOWER_TOML.replacen(from, to, 1)
@@ -289,6 +331,11 @@ mod tests {
             (
                 with("lateral_accel_max_g = ", "lateral_accel_max_g = 3"),
                 "speed_planning.lateral_accel_max_g",
+            ),
+            // the slowest period cannot be shorter than the least-Ku test's own
+            (
+                with("tu_slowest = 1.", "tu_slowest = 0."),
+                "speed_loop.schedule[0].tu_slowest",
             ),
         ];
         for (text, key) in cases {

@@ -81,6 +81,7 @@ impl LapOptions {
             rule: self.driver.rule.name(),
             ku: ug.ku,
             tu_s: ug.tu,
+            tu_slowest_s: ug.tu_slowest,
             bias_throttle: ug.bias_throttle,
             kp: g.kp,
             ki: g.ki,
@@ -110,8 +111,10 @@ pub struct SpeedLoopReport {
     pub rule: &'static str,
     /// Ultimate gain, throttle per m/s.
     pub ku: f64,
-    /// Ultimate period, s.
+    /// Ultimate period of the least-Ku relay test, s (sets the derivative time).
     pub tu_s: f64,
+    /// Longest ultimate period of the relay tests, s (sets the integral time).
+    pub tu_slowest_s: f64,
     /// Bias throttle of the relay test.
     pub bias_throttle: f64,
     /// Proportional gain, throttle per m/s.

@@ -162,7 +162,9 @@ pub fn run_maneuver(
     };
     let v_set = kph_to_mps(speed_kph);
     let ug = speed_loop_gains(vehicle, ground, speed_kph, opts.dt_s, opts.speed_loop)?;
-    let gains = opts.tuning_rule.gains(ug.ku, ug.tu);
+    let gains = opts
+        .tuning_rule
+        .gains_with_periods(ug.ku, ug.tu_slowest, ug.tu);
     let plan = ManeuverPlan {
         speed_mps: v_set,
         radius_m,

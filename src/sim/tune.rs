@@ -36,8 +36,11 @@ const RELAY_TIMEOUT_S: f64 = 120.0;
 pub struct UltimateGain {
     /// Ultimate gain, throttle per m/s.
     pub ku: f64,
-    /// Ultimate period, s.
+    /// Ultimate period, s (of the test that gave `ku`; sets the derivative time).
     pub tu: f64,
+    /// Longest ultimate period of the relay tests behind this value, s (sets the integral time;
+    /// equals `tu` for a single test).
+    pub tu_slowest: f64,
     /// Throttle that holds the speed (the relay bias).
     pub bias_throttle: f64,
 }
@@ -114,6 +117,7 @@ pub fn relay_speed_loop(
     Ok(Some(UltimateGain {
         ku: 4.0 * RELAY_AMPLITUDE / (std::f64::consts::PI * a),
         tu,
+        tu_slowest: tu,
         bias_throttle: u0,
     }))
 }
@@ -146,11 +150,13 @@ pub fn speed_loop_gains(
 pub const TUNE_GRADES: [f64; 5] = [0.0, 0.01, 0.02, 0.04, 0.06];
 
 /// The speed loop's ultimate gain at `speed_kph` for a lap: the relay test on each of
-/// [`TUNE_GRADES`] (default surface), keeping the smallest `Ku` (the least gain margin) and the
-/// longest `Tu` (the slowest mode, which sets the integral and derivative times: an integral time
-/// from the fastest test, 0.4 s at 40 km/h, wound the throttle from 0 to 1 and back every ~7 s on
-/// a calibrated climb, where the engine must spin up 900 rpm before power follows). Why the
-/// smallest `Ku`: the loop's plant changes regime where the ratio reaches the top of range 3 (the
+/// [`TUNE_GRADES`] (default surface), keeping the smallest `Ku` (the least gain margin) with its
+/// `Tu` (for the derivative time), and the longest `Tu` of all as `tu_slowest` (the slowest mode,
+/// for the integral time: an integral time from a fast test, 0.4 s at 35-40 km/h on the
+/// calibrated vehicle, wound the throttle from 0 to 1 and back every ~7 s on a calibrated climb,
+/// where the engine must spin up 900 rpm before power follows; taking the longest `Tu` for the
+/// derivative time as well tripled the throttle chatter at 50 km/h, +8 % fuel). Why the smallest
+/// `Ku`: the loop's plant changes regime where the ratio reaches the top of range 3 (the
 /// engine leaves its command schedule and the governor droop sets its torque). On level ground at
 /// 30 km/h the relay sees only that regime (Ku 7.4, Tu 0.53 s); a lap also climbs, where the
 /// ratio loop is active and the ultimate gain is 4x lower (Ku 1.8 at +1 %), so gains from the level
@@ -177,7 +183,7 @@ pub fn robust_speed_loop_gains(
             }
         }
     }
-    best.tu = tu_max;
+    best.tu_slowest = tu_max;
     Ok(best)
 }
 
@@ -206,6 +212,7 @@ pub fn tune_schedule(
             speed_kph: kph,
             ku: ug.ku,
             tu: ug.tu,
+            tu_slowest: Some(ug.tu_slowest),
             bias_throttle: ug.bias_throttle,
         })
     };

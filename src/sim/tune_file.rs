@@ -110,14 +110,16 @@ pub fn write_driver_file(
             "\n[[speed_loop.schedule]]\n\
              # measured: relay test at {kph} km/h, relay +-{RELAY_AMPLITUDE} throttle about the bias that\n\
              # held the speed after {SETTLE_S} s of PI settling; Tu is the mean period of {MEASURED_CYCLES} cycles\n\
-             # after {WARMUP_CYCLES} warm-up cycles, Ku = 4 h / (pi a); the least Ku and the longest Tu of grades {grades} %\n\
+             # after {WARMUP_CYCLES} warm-up cycles, Ku = 4 h / (pi a); the least Ku (with its Tu) and the longest Tu of grades {grades} %\n\
              speed_kph = {kph:?} # set point of the relay test\n\
              ku = {ku:?} # measured: relay test, Ku={ku:.4} throttle per m/s\n\
-             tu = {tu:?} # measured: relay tests, longest Tu={tu:.3} s\n\
+             tu = {tu:?} # measured: relay test, Tu={tu:.3} s of the least-Ku test (derivative time)\n\
+             tu_slowest = {ts:?} # measured: relay tests, longest Tu={ts:.3} s (integral time)\n\
              bias_throttle = {b:?} # measured: relay test, throttle that held {kph} km/h in that test",
             kph = p.speed_kph,
             ku = p.ku,
             tu = p.tu,
+            ts = p.tu_integral(),
             b = p.bias_throttle,
             grades = grades_pct(),
         );
