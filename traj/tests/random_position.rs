@@ -23,10 +23,7 @@ fn run(seed: u64, n: usize, mode: Mode, scale: f64, position_sd: f64) {
         let result = calculate(&input)
             .map_err(|e| e.to_string())
             .and_then(|traj| {
-                check_brake(&input, &traj)?;
-                check_structure(&traj, &input.limits, &mut gen, 4)?;
-                check_end(&traj, &input.target)?;
-                worst = worst.max(check_replan(&input, &traj, &mut gen)?);
+                worst = worst.max(check_case(&input, &traj, &mut gen)?);
                 Ok(())
             });
         if let Err(e) = result {

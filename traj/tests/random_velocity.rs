@@ -31,10 +31,7 @@ fn run(seed: u64, n: usize, mode: Mode, no_reverse: bool) {
                 if traj.phases().iter().filter(|p| !p.brake).count() > 3 {
                     return Err("more than three phases after the brake".into());
                 }
-                check_brake(&input, &traj)?;
-                check_structure(&traj, &input.limits, &mut gen, 4)?;
-                check_end(&traj, &input.target)?;
-                worst = worst.max(check_replan(&input, &traj, &mut gen)?);
+                worst = worst.max(check_case(&input, &traj, &mut gen)?);
                 Ok(())
             });
         if let Err(e) = result {

@@ -463,6 +463,15 @@ pub fn check_replan(input: &Input, traj: &Trajectory, gen: &mut Gen) -> Result<f
 
 /// Prints a random suite's summary (`what`: interface, mode and seed) and fails the test with
 /// the first failures if there are any.
+/// Every property check of one case: brake pre-trajectory, phase structure and limits, final
+/// state, and re-planning from an intermediate state. Returns the re-planning mismatch.
+pub fn check_case(input: &Input, traj: &Trajectory, gen: &mut Gen) -> Result<f64, String> {
+    check_brake(input, traj)?;
+    check_structure(traj, &input.limits, gen, 4)?;
+    check_end(traj, &input.target)?;
+    check_replan(input, traj, gen)
+}
+
 pub fn assert_no_failures(what: &str, n: usize, worst_replan: f64, failures: &[String]) {
     eprintln!(
         "{what}: {n} cases, worst re-plan duration error {worst_replan:e}, {} failures",
