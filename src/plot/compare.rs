@@ -53,8 +53,10 @@ pub fn write_compare_plots(dir: &Path, d: &ComparePlotData) -> Result<Vec<PathBu
             Series::line("quasi-dynamic, with steering", d.quasi_steer.clone()),
             Series::dashed("quasi-dynamic, without steering", d.quasi_no_steer.clone()),
             Series::line("dynamic laps (PID driver)", d.dynamic.clone()),
-            Series::markers("paper Table 1, with steering", d.paper_steer.clone()),
-            Series::markers("paper Table 1, without steering", d.paper_no_steer.clone()),
+            // each paper column in the colour of the quasi line it is compared with
+            Series::markers("paper Table 1, with steering", d.paper_steer.clone()).with_color(0),
+            Series::markers("paper Table 1, without steering", d.paper_no_steer.clone())
+                .with_color(1),
         ],
     )?;
     line_chart(
