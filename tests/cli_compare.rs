@@ -120,6 +120,11 @@ fn bad_speeds_and_folders_are_named() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("a-file"), "{err}");
+    let out = tracksim(&["quasi", "--turn-limit-g", "0"]);
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("`0` is not a positive lateral acceleration")
+    );
     let out = tracksim(&["quasi", "--course", "/no/such/course.toml"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/course.toml"));

@@ -218,3 +218,27 @@ fn quasi_laps_never_exceed_the_target_and_account_for_every_metre() {
     assert!(fly.avg_speed_kph > t.rows[1].no_steer.avg_speed_kph);
     assert!(fly.profile.iter().any(|p| p.limit == Limit::Target));
 }
+
+#[test]
+fn a_turn_lateral_limit_caps_every_turning_metre_and_leaves_the_straight_lap_alone() {
+    let v = Vehicle::bradley().unwrap();
+    let surface = v.surface(&v.default_surface).unwrap();
+    let course = Course::builtin("munson").unwrap();
+    let mut m = QuasiModel::for_targets(&v, &surface, &course, &[50.0], 2).unwrap();
+    let target = kph_to_mps(50.0);
+    let free = m.lap(&course, target, true, Start::Flying).unwrap();
+    let free_no = m.lap(&course, target, false, Start::Flying).unwrap();
+    let a = 0.2 * tracksim::units::G; // well below the embedded turns' steady limit at 50 km/h
+    m.turn_lateral_limit_mps2 = a;
+    let capped = m.lap(&course, target, true, Start::Flying).unwrap();
+    let capped_no = m.lap(&course, target, false, Start::Flying).unwrap();
+    let k = course.curvature_per_m();
+    for (p, k) in capped.profile.iter().zip(k) {
+        let v_cap = (a / k.abs()).sqrt();
+        assert!(p.speed_mps <= v_cap + 1e-9, "{p:?} above {v_cap} m/s");
+    }
+    assert!(capped.limits.turn_m > free.limits.turn_m);
+    assert!(capped.avg_speed_kph < free.avg_speed_kph);
+    // without steering the curvature is zero: the cap does not act
+    assert_eq!(capped_no.fuel_l, free_no.fuel_l);
+}

@@ -38,6 +38,11 @@ pub struct QuasiArgs {
     /// How each lap starts.
     #[arg(long, value_enum, default_value_t = StartChoice::Standing)]
     pub start: StartChoice,
+    /// Cap the lateral acceleration in turns at this many g (default: none, the paper's method:
+    /// a turn is limited only by what the steady solver finds feasible). Use the driver file's
+    /// `lateral_accel_max_g` (0.45) to compare with the dynamic laps on equal turn speeds.
+    #[arg(long, value_name = "G", value_parser = parse_turn_limit)]
+    pub turn_limit_g: Option<f64>,
     /// Worker threads for the tables (default: all cores).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -55,6 +60,13 @@ struct QuasiReport<'a> {
     wall_time_s: f64,
 }
 
+fn parse_turn_limit(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(g) if g > 0.0 && g.is_finite() => Ok(g),
+        _ => Err(format!("`{s}` is not a positive lateral acceleration in g")),
+    }
+}
+
 /// Runs the command.
 pub fn run(vehicle: &VehicleSource, args: &QuasiArgs) -> anyhow::Result<()> {
     let wall = std::time::Instant::now();
@@ -63,7 +75,10 @@ pub fn run(vehicle: &VehicleSource, args: &QuasiArgs) -> anyhow::Result<()> {
     let speeds: Vec<f64> = args.speeds.0.clone();
     let surface = v.surface(&v.default_surface)?;
     let threads = crate::parallel::threads_or_default(args.threads);
-    let model = QuasiModel::for_targets(&v, &surface, &course, &speeds, threads)?;
+    let mut model = QuasiModel::for_targets(&v, &surface, &course, &speeds, threads)?;
+    if let Some(g) = args.turn_limit_g {
+        model.turn_lateral_limit_mps2 = g * crate::units::G;
+    }
     let table = quasi_table(&model, &course, &speeds, args.start.into())?;
     let rep = QuasiReport {
         table: &table,

@@ -145,6 +145,10 @@ pub struct QuasiModel<'v> {
     pub tables: SteadyTables,
     /// Full-throttle acceleration and fuel rate.
     pub recovery: Recovery,
+    /// Optional cap on the lateral acceleration in turns, m/s² (`INFINITY`: none, the paper's
+    /// method, where a turn is limited only by what the steady solver finds feasible). Set it to
+    /// a driver's planned limit to see how much of a dynamic lap's extra fuel is its slower turns.
+    pub turn_lateral_limit_mps2: f64,
 }
 
 /// Laps the flying start runs before the measured one (the second converges: the speed at the
@@ -182,7 +186,9 @@ impl QuasiModel<'_> {
                 });
             }
             let vt = if steering {
-                self.tables.speed_in_turn_mps(k[i])
+                // v = sqrt(a_y / |kappa|) under the cap (INFINITY at kappa = 0 or without a cap)
+                let v_cap = (self.turn_lateral_limit_mps2 / k[i].abs()).sqrt();
+                self.tables.speed_in_turn_mps(k[i]).min(v_cap)
             } else {
                 f64::INFINITY
             };

@@ -61,6 +61,7 @@ impl<'v> QuasiModel<'v> {
             vehicle,
             tables,
             recovery,
+            turn_lateral_limit_mps2: f64::INFINITY,
         })
     }
 
