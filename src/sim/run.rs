@@ -73,6 +73,14 @@ const STATE_NAMES: [&str; N_STATES] = [
     "brake work",
 ];
 
+/// The hull motion of the last step (zero before the first).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Motion {
+    speed_mps: f64,
+    yaw_rate_radps: f64,
+    accel_mps2: f64,
+}
+
 /// A running simulation of one vehicle.
 pub struct Simulation<'v> {
     /// The plant.
@@ -84,7 +92,9 @@ pub struct Simulation<'v> {
     ab: AdamsBashforth3<N_STATES>,
     /// Step size, s.
     pub dt_s: f64,
-    last: Option<StepSignals>,
+    /// What the driver observes of the last step: speed, yaw rate, acceleration (the whole
+    /// [`StepSignals`], ~700 bytes, is returned to the caller instead of being copied here too).
+    motion: Motion,
     deriv: [f64; N_STATES],
     fuel_response: FuelResponse,
 }
@@ -98,7 +108,7 @@ impl<'v> Simulation<'v> {
             controller: ControllerState::at_rest(),
             ab: AdamsBashforth3::new(),
             dt_s,
-            last: None,
+            motion: Motion::default(),
             deriv: [0.0; N_STATES],
             fuel_response: FuelResponse::new(&vehicle.engine_response, dt_s),
         }
@@ -113,16 +123,13 @@ impl<'v> Simulation<'v> {
 
     /// The vehicle as the driver sees it now.
     pub fn observation<'a>(&self, path: Option<&'a dyn PathPreview>) -> Observation<'a> {
-        let (speed, yaw, accel) = self
-            .last
-            .map(|s| (s.speed_mps, s.yaw_rate_radps, s.solution.accel_mps2))
-            .unwrap_or((0.0, 0.0, 0.0));
+        let m = self.motion;
         Observation {
             time_s: self.state.t,
             pose: self.pose(),
-            speed_mps: speed,
-            yaw_rate_rps: yaw,
-            accel_mps2: accel,
+            speed_mps: m.speed_mps,
+            yaw_rate_rps: m.yaw_rate_radps,
+            accel_mps2: m.accel_mps2,
             path,
         }
     }
@@ -134,11 +141,6 @@ impl<'v> Simulation<'v> {
             y_m: self.state.y[idx::Y],
             heading_rad: self.state.y[idx::HEADING],
         }
-    }
-
-    /// Signals of the last step, if any.
-    pub fn last(&self) -> Option<&StepSignals> {
-        self.last.as_ref()
     }
 
     /// Advances one step with `controls` on `ground`. Allocation-free.
@@ -190,7 +192,11 @@ impl<'v> Simulation<'v> {
                 rpm: crate::units::radps_to_rpm(w),
             });
         }
-        self.last = Some(sig);
+        self.motion = Motion {
+            speed_mps: sig.speed_mps,
+            yaw_rate_radps: sig.yaw_rate_radps,
+            accel_mps2: sig.solution.accel_mps2,
+        };
         Ok(sig)
     }
 
