@@ -7,8 +7,8 @@ use ::rerun::{
     ViewCoordinates,
 };
 
-use super::blueprint::plots;
 use super::entities::*;
+use super::plots::Plot;
 use crate::record::{Footprint, RecordError, RunMeta, Signal};
 
 /// Series colours within one plot, in order (Okabe-Ito palette: distinct for colour-blind
@@ -60,19 +60,16 @@ pub(super) fn heading_quaternion(heading: f64) -> Quaternion {
     Quaternion::from_xyzw([0.0, 0.0, half.sin() as f32, half.cos() as f32])
 }
 
-/// Logs the static names and colours of every signal's series.
-pub(super) fn log_series_styles(
-    rec: &RecordingStream,
-    meta: &RunMeta<'_>,
-) -> Result<(), RecordError> {
-    for plot in plots(&meta.signals) {
-        for (i, s) in plot.signals.iter().enumerate() {
-            let style = SeriesLines::new()
-                .with_names([s.display_name()])
-                .with_colors([series_color(i)])
-                .with_widths([SERIES_WIDTH_UI]);
-            rec.log_static(s.entity, &style).map_err(rr_err)?;
-        }
+/// Logs the static names and colours of every plot's series: one `SeriesLines` entry per
+/// instance of the plot's multi-instance `Scalars` column, in the plot's signal order.
+pub(super) fn log_series_styles(rec: &RecordingStream, plots: &[Plot]) -> Result<(), RecordError> {
+    for plot in plots {
+        let style = SeriesLines::new()
+            .with_names(plot.signals.iter().map(Signal::display_name))
+            .with_colors((0..plot.signals.len()).map(series_color))
+            .with_widths(vec![SERIES_WIDTH_UI; plot.signals.len()]);
+        rec.log_static(plot.entity.as_str(), &style)
+            .map_err(rr_err)?;
     }
     Ok(())
 }

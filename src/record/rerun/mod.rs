@@ -17,6 +17,7 @@ mod block;
 mod blueprint;
 pub mod entities;
 mod geometry;
+mod plots;
 mod writer;
 
 use std::net::{SocketAddr, TcpStream, ToSocketAddrs};
@@ -337,11 +338,13 @@ impl Recorder for RerunRecorder {
         }
         rec.send_recording_name(meta.run_name)
             .map_err(geometry::rr_err)?;
-        geometry::log_series_styles(&rec, meta)?;
+        let plots = plots::plots(&meta.signals);
+        geometry::log_series_styles(&rec, &plots)?;
         geometry::log_scene(&rec, meta, o.elevation_exaggeration)?;
         geometry::log_temporal_styles(&rec)?;
         blueprint::blueprint(
             &meta.signals,
+            &plots,
             o.open_on,
             matches!(self.target, Target::Viewer(_)),
         )
@@ -360,6 +363,7 @@ impl Recorder for RerunRecorder {
         };
         let cfg = WriterConfig {
             signals: meta.signals,
+            plots,
             lookahead,
             exaggeration: o.elevation_exaggeration,
             trail_period_s,

@@ -18,6 +18,7 @@ use crossbeam::channel::{Receiver, Sender};
 use super::block::Block;
 use super::entities::*;
 use super::geometry::{heading_quaternion, log_driven_path, profile_style, rr_err};
+use super::plots::Plot;
 use crate::record::{EventLevel, RecordError, SignalSet};
 
 /// A message from the simulation thread to the writer.
@@ -42,6 +43,8 @@ pub(super) enum Msg {
 /// What the writer needs to know about the run.
 pub(super) struct WriterConfig {
     pub signals: SignalSet,
+    /// The plots; each is one entity with one `Scalars` instance per signal.
+    pub plots: Vec<Plot>,
     /// Row indices of the look-ahead point's x and y, when both signals exist.
     pub lookahead: Option<(usize, usize)>,
     /// Elevation scale of the 3-D scene.
@@ -76,10 +79,9 @@ pub(super) fn run(
     free_tx: Sender<Block>,
 ) -> Result<(), RecordError> {
     let entities = cfg
-        .signals
-        .signals()
+        .plots
         .iter()
-        .map(|s| EntityPath::from(s.entity))
+        .map(|p| EntityPath::from(p.entity.as_str()))
         .collect();
     let mut w = Writer {
         rec,
@@ -124,9 +126,12 @@ impl Writer {
         let n = self.cfg.signals.len();
         let t = TimeColumn::new_duration_secs(SIM_TIME, b.time_s.iter().copied());
         let d = TimeColumn::new_sequence(DISTANCE_CM, b.distance_m.iter().map(|&m| to_cm(m)));
-        for (j, entity) in self.entities.iter().enumerate() {
-            let column = Scalars::new((0..rows).map(|i| b.values[i * n + j]))
-                .columns_of_unit_batches()
+        for (plot, entity) in self.cfg.plots.iter().zip(&self.entities) {
+            let k = plot.rows.len();
+            let values =
+                (0..rows).flat_map(|i| plot.rows.iter().map(move |&j| b.values[i * n + j]));
+            let column = Scalars::new(values)
+                .columns(std::iter::repeat_n(k, rows))
                 .map_err(rr_err)?;
             self.rec
                 .send_columns(entity.clone(), [t.clone(), d.clone()], column)

@@ -1,0 +1,302 @@
+//! Which signals share one plot, and the Rerun entity each plot's series are written to.
+//!
+//! Signals of one subsystem that share a unit share one plot (left and right track speeds
+//! together). Each plot is also one Rerun entity: a multi-instance `Scalars` column with one
+//! instance per signal, named by a `SeriesLines` legend entry each. One chunk per plot instead
+//! of one per signal means each sample row carries its two time indexes and its row id once per
+//! plot, not once per signal; that is most of a recording's bytes (value 8 bytes; row id 16,
+//! two times 16, list offset 4), so it is most of the writer's encoding and compression work.
+//!
+//! A plot of one signal keeps the signal's own entity path (`vehicle/speed`, `fuel/rate`), so a
+//! profile keyed by that path (`vehicle/speed/quasi`) sits under the plot's entity.
+
+use crate::record::{Signal, SignalSet};
+
+/// Signals drawn in a plot of their own even where another signal of their subsystem shares the
+/// unit: the cross-track error (tenths of a metre) beside the look-ahead point's coordinates
+/// (hundreds of metres) would be a flat line on the shared axis.
+pub(crate) const OWN_PLOT: &[&str] = &["driver/cross_track"];
+
+/// Longest entity name made by joining the signals' path tails (`driver/throttle_brake_steer`);
+/// a longer join names the plot after its first signal (`transmission/range_and_6_more`), as a
+/// path of 80 characters would be unreadable in the viewer's entity tree.
+const MAX_JOINED_NAME_CHARS: usize = 40;
+
+/// One time-series plot: the signals of one subsystem that share a unit.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Plot {
+    /// Subsystem (first entity segment).
+    pub group: &'static str,
+    /// The signals in the plot, in signal-set order.
+    pub signals: Vec<Signal>,
+    /// Row index (in the signal set) of each signal of `signals`.
+    pub rows: Vec<usize>,
+    /// The entity the plot's series are written to: the signal's own path for a plot of one,
+    /// else a path derived from the signals' paths (see [`plots`]).
+    pub entity: String,
+}
+
+impl Plot {
+    /// Title: the labels and the shared unit, e.g. `"left track speed, right track speed [m/s]"`.
+    pub fn title(&self) -> String {
+        let labels: Vec<&str> = self.signals.iter().map(|s| s.label).collect();
+        format!("{} [{}]", labels.join(", "), self.signals[0].unit)
+    }
+}
+
+fn own_plot(s: &Signal) -> bool {
+    OWN_PLOT.contains(&s.entity)
+}
+
+/// Groups the set into plots: one per (subsystem, unit), in order of first appearance; each
+/// signal in [`OWN_PLOT`] alone.
+///
+/// The entity of a plot of several signals is the signals' common leading path segments
+/// followed by one name, the first of these that is unused:
+/// 1. the common word prefix or suffix of the remaining paths (`tracks/left/speed` and
+///    `tracks/right/speed` give `tracks/speed`; `engine/torque_gross` and `engine/torque_net`
+///    give `engine/torque`);
+/// 2. the remaining paths joined with `_` (`driver/throttle_brake_steer`), when at most
+///    [`MAX_JOINED_NAME_CHARS`] long, else the first one and a count
+///    (`transmission/range_and_6_more`);
+/// 3. that name with `_plot` appended, as often as needed.
+///
+/// "Unused" means neither equal to, nor a path prefix of, nor nested under any signal's entity
+/// or an earlier plot's entity, so plots, signals and profiles under signals never mix.
+pub(crate) fn plots(set: &SignalSet) -> Vec<Plot> {
+    let mut plots: Vec<Plot> = Vec::new();
+    for (row, s) in set.signals().iter().enumerate() {
+        let shared = if own_plot(s) {
+            None
+        } else {
+            plots.iter_mut().find(|p| {
+                p.group == s.group() && p.signals[0].unit == s.unit && !own_plot(&p.signals[0])
+            })
+        };
+        match shared {
+            Some(p) => {
+                p.signals.push(*s);
+                p.rows.push(row);
+            }
+            None => plots.push(Plot {
+                group: s.group(),
+                signals: vec![*s],
+                rows: vec![row],
+                entity: String::new(),
+            }),
+        }
+    }
+    let mut taken: Vec<String> = set.signals().iter().map(|s| s.entity.to_owned()).collect();
+    for p in &mut plots {
+        p.entity = if p.signals.len() == 1 {
+            p.signals[0].entity.to_owned()
+        } else {
+            let name = plot_entity(&p.signals, &taken);
+            taken.push(name.clone());
+            name
+        };
+    }
+    plots
+}
+
+/// True when `a` equals `b` or one is nested under the other.
+fn overlaps(a: &str, b: &str) -> bool {
+    let nested = |a: &str, b: &str| b.starts_with(a) && b.as_bytes().get(a.len()) == Some(&b'/');
+    a == b || nested(a, b) || nested(b, a)
+}
+
+/// The entity of a plot of several signals; see [`plots`].
+fn plot_entity(signals: &[Signal], taken: &[String]) -> String {
+    let paths: Vec<Vec<&str>> = signals
+        .iter()
+        .map(|s| s.entity.split('/').collect())
+        .collect();
+    let shortest = paths.iter().map(Vec::len).min().unwrap_or(0);
+    // Keep at least one segment of each path as its tail.
+    let mut common = 0;
+    while common + 1 < shortest && paths.iter().all(|p| p[common] == paths[0][common]) {
+        common += 1;
+    }
+    let prefix = paths[0][..common].join("/");
+    let tails: Vec<String> = paths.iter().map(|p| p[common..].join("_")).collect();
+    let words: Vec<Vec<&str>> = tails.iter().map(|t| t.split('_').collect()).collect();
+    let common_words = |from_end: bool| -> String {
+        fn at<'a>(w: &[&'a str], i: usize, from_end: bool) -> Option<&'a str> {
+            if from_end {
+                w.len().checked_sub(i + 1).map(|j| w[j])
+            } else {
+                w.get(i).copied()
+            }
+        }
+        let mut out: Vec<&str> = Vec::new();
+        for i in 0.. {
+            match at(&words[0], i, from_end) {
+                Some(word) if words.iter().all(|w| at(w, i, from_end) == Some(word)) => {
+                    out.push(word)
+                }
+                _ => break,
+            }
+        }
+        if from_end {
+            out.reverse();
+        }
+        out.join("_")
+    };
+    let joined = tails.join("_");
+    let joined = if joined.len() <= MAX_JOINED_NAME_CHARS {
+        joined
+    } else {
+        format!("{}_and_{}_more", tails[0], tails.len() - 1)
+    };
+    let with_prefix = |name: &str| {
+        if prefix.is_empty() {
+            name.to_owned()
+        } else {
+            format!("{prefix}/{name}")
+        }
+    };
+    let free = |path: &str| !taken.iter().any(|t| overlaps(t, path));
+    let (start, end) = (common_words(false), common_words(true));
+    let affix = if start.len() >= end.len() { start } else { end };
+    if !affix.is_empty() {
+        let candidate = with_prefix(&affix);
+        if free(&candidate) {
+            return candidate;
+        }
+    }
+    let mut candidate = with_prefix(&joined);
+    while !free(&candidate) {
+        candidate.push_str("_plot");
+    }
+    candidate
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SET: &[Signal] = &[
+        Signal::new("vehicle/speed", "speed", "m/s"),
+        Signal::new("tracks/left/speed", "left track speed", "m/s"),
+        Signal::new("tracks/left/force", "left track force", "N"),
+        Signal::new("tracks/right/speed", "right track speed", "m/s"),
+        Signal::new("tracks/right/force", "right track force", "N"),
+    ];
+
+    #[test]
+    fn plots_group_by_subsystem_and_unit() {
+        let p = plots(&SignalSet::new(SET));
+        let shape: Vec<(&str, &[usize], &str)> = p
+            .iter()
+            .map(|p| (p.group, p.rows.as_slice(), p.entity.as_str()))
+            .collect();
+        // vehicle speed stays apart from the track speeds despite the shared unit, and keeps
+        // its own entity (profiles overlay it there).
+        assert_eq!(
+            shape,
+            vec![
+                ("vehicle", &[0][..], "vehicle/speed"),
+                ("tracks", &[1, 3][..], "tracks/speed"),
+                ("tracks", &[2, 4][..], "tracks/force"),
+            ]
+        );
+        assert_eq!(p[1].title(), "left track speed, right track speed [m/s]");
+    }
+
+    #[test]
+    fn cross_track_error_has_its_own_plot() {
+        const DRIVER: &[Signal] = &[
+            Signal::new("driver/cross_track", "cross-track error", "m"),
+            Signal::new("driver/lookahead_x", "look-ahead east", "m"),
+            Signal::new("driver/lookahead_y", "look-ahead north", "m"),
+        ];
+        let p = plots(&SignalSet::new(DRIVER));
+        let titles: Vec<String> = p.iter().map(|p| p.title()).collect();
+        assert_eq!(
+            titles,
+            [
+                "cross-track error [m]",
+                "look-ahead east, look-ahead north [m]"
+            ]
+        );
+        assert_eq!(p[1].entity, "driver/lookahead");
+    }
+
+    #[test]
+    fn plot_entities_avoid_signal_paths_and_stay_short() {
+        const S: &[Signal] = &[
+            // A shared suffix that is itself a signal of another unit: not reused.
+            Signal::new("vehicle/accel", "acceleration", "m/s²"),
+            Signal::new("vehicle/yaw_accel", "yaw acceleration", "rad/s²"),
+            Signal::new("vehicle/engine_accel", "engine acceleration", "rad/s²"),
+            // Nothing in common: joined.
+            Signal::new("driver/throttle", "throttle", "1"),
+            Signal::new("driver/brake", "brake", "1"),
+            // Too long to join: first one and a count.
+            Signal::new("transmission/range", "range", "1"),
+            Signal::new("transmission/stroke_left", "stroke left", "1"),
+            Signal::new("transmission/ratio_left", "ratio left", "1"),
+            Signal::new("transmission/stroke_limit", "stroke limit", "1"),
+            Signal::new("transmission/ratio_right", "ratio right", "1"),
+        ];
+        let set = SignalSet::new(S);
+        let p = plots(&set);
+        let entities: Vec<&str> = p.iter().map(|p| p.entity.as_str()).collect();
+        assert_eq!(
+            entities,
+            [
+                "vehicle/accel",
+                "vehicle/yaw_accel_engine_accel",
+                "driver/throttle_brake",
+                "transmission/range_and_4_more",
+            ]
+        );
+        for (i, a) in entities.iter().enumerate() {
+            for b in &entities[i + 1..] {
+                assert!(!overlaps(a, b), "{a} vs {b}");
+            }
+            if p[i].signals.len() > 1 {
+                assert!(set.signals().iter().all(|s| !overlaps(a, s.entity)), "{a}");
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod plant_tests {
+    use super::*;
+    use crate::record::synthetic::CircleRun;
+    use crate::sim::signals::plant_signal_set;
+
+    /// The recorded signal sets: every signal in exactly one plot, and every plot entity a
+    /// distinct path that no other plot entity or foreign signal nests with.
+    #[test]
+    fn every_signal_lands_in_one_plot_with_a_distinct_entity() {
+        for set in [plant_signal_set(), CircleRun::signals()] {
+            let p = plots(&set);
+            let mut rows: Vec<usize> = p.iter().flat_map(|p| p.rows.clone()).collect();
+            rows.sort_unstable();
+            assert_eq!(rows, (0..set.len()).collect::<Vec<_>>());
+            for (i, a) in p.iter().enumerate() {
+                for b in &p[i + 1..] {
+                    assert!(
+                        !overlaps(&a.entity, &b.entity),
+                        "{} vs {}",
+                        a.entity,
+                        b.entity
+                    );
+                }
+                for s in set.signals() {
+                    if !a.signals.contains(s) {
+                        assert!(
+                            !overlaps(&a.entity, s.entity),
+                            "{} vs {}",
+                            a.entity,
+                            s.entity
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
