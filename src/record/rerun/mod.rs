@@ -159,8 +159,18 @@ pub struct RerunRecorder {
 
 impl RerunRecorder {
     /// Records into the `.rrd` file at `path` (created now, so a bad path fails here).
+    ///
+    /// An existing file at `path` is removed first and a new one created, rather than truncated
+    /// in place: truncating a file of tens of megabytes frees its blocks in the `create` call,
+    /// about 10 ms on ext4 for a lap's 17 MB file, where unlinking it costs about 2 ms (timed
+    /// around the calls). Only a regular file is removed: a symbolic link (or a device) at
+    /// `path` is written through as before.
     pub fn to_file(path: impl Into<PathBuf>, options: RerunOptions) -> Result<Self, RecordError> {
         let path = path.into();
+        if std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file()) {
+            // A failure here (permissions) shows up as the create error below.
+            let _ = std::fs::remove_file(&path);
+        }
         let rec = RecordingStreamBuilder::new(APP_ID)
             .save(&path)
             .map_err(|e| RecordError::Create {

@@ -1,13 +1,20 @@
 //! The writer thread: turns sample blocks into Rerun columns.
 //!
 //! Per block it builds the two time columns once (`sim_time`, `distance_cm`) and calls
-//! `send_columns` once per signal entity (one `Scalars` column each), once for each pose entity
+//! `send_columns` once per plot entity (`plots.rs`: one multi-instance `Scalars` column with
+//! one instance per signal of the plot), once for each pose entity
 //! (`Transform3D` columns of translation and rotation about z), once for the look-ahead point
 //! and once for the trail. `send_columns` bypasses the SDK's row batcher, which is what makes it
 //! ~30x faster than row logging (`reference/rerun-build.md`). Emptied blocks go back to the
 //! simulation thread over the return channel.
 
 use std::collections::VecDeque;
+use std::sync::Arc;
+
+use ::rerun::external::arrow::array::{Float64Array, ListArray};
+use ::rerun::external::arrow::buffer::OffsetBuffer;
+use ::rerun::external::arrow::datatypes::{DataType, Field};
+use ::rerun::{ComponentDescriptor, SerializedComponentColumn};
 
 use ::rerun::{
     EntityPath, LineStrip2D, LineStrip3D, LineStrips2D, LineStrips3D, Points2D, Points3D,
@@ -53,6 +60,32 @@ pub(super) struct WriterConfig {
     pub trail_period_s: f64,
     /// Points kept in the trail.
     pub trail_points: usize,
+}
+
+/// The `Scalars` column of one plot for the rows of `b`: row `i` holds the values of the
+/// signals at `rows` (one instance each), as the Arrow list array `Scalars::columns` would
+/// build, but gathered straight into one `Float64` buffer (no per-value `Scalar` wrapper, no
+/// second copy when repartitioning).
+fn scalar_column(
+    b: &Block,
+    n_signals: usize,
+    rows: &[usize],
+    descriptor: ComponentDescriptor,
+) -> SerializedComponentColumn {
+    let k = rows.len();
+    let mut values = Vec::with_capacity(b.rows() * k);
+    for row in b.values.chunks_exact(n_signals) {
+        values.extend(rows.iter().map(|&j| row[j]));
+    }
+    let field = Field::new_list_field(DataType::Float64, true);
+    let offsets = OffsetBuffer::from_lengths(std::iter::repeat_n(k, b.rows()));
+    let list = ListArray::new(
+        Arc::new(field),
+        offsets,
+        Arc::new(Float64Array::from(values)),
+        None,
+    );
+    SerializedComponentColumn::new(list, descriptor)
 }
 
 /// Course distance, m, to the `distance_cm` timeline's integer.
@@ -126,15 +159,11 @@ impl Writer {
         let n = self.cfg.signals.len();
         let t = TimeColumn::new_duration_secs(SIM_TIME, b.time_s.iter().copied());
         let d = TimeColumn::new_sequence(DISTANCE_CM, b.distance_m.iter().map(|&m| to_cm(m)));
+        let descriptor = Scalars::descriptor_scalars();
         for (plot, entity) in self.cfg.plots.iter().zip(&self.entities) {
-            let k = plot.rows.len();
-            let values =
-                (0..rows).flat_map(|i| plot.rows.iter().map(move |&j| b.values[i * n + j]));
-            let column = Scalars::new(values)
-                .columns(std::iter::repeat_n(k, rows))
-                .map_err(rr_err)?;
+            let column = scalar_column(b, n, &plot.rows, descriptor.clone());
             self.rec
-                .send_columns(entity.clone(), [t.clone(), d.clone()], column)
+                .send_columns(entity.clone(), [t.clone(), d.clone()], [column])
                 .map_err(rr_err)?;
         }
         self.poses(b, &t, &d)?;
