@@ -6,8 +6,9 @@
 //! channel, so steady-state recording allocates nothing on the simulation thread. When the
 //! writer falls behind, the bounded channel makes the simulation wait (memory stays bounded).
 //!
-//! `begin` writes the static parts: series names and colours, course geometry, hull shapes and
-//! the blueprint (`blueprint.rs`), which travels in the same stream and so lands in the file.
+//! The writer thread first writes the static parts: series names and colours, course geometry,
+//! hull shapes and the blueprint (`blueprint.rs`), which travels in the same stream and so
+//! lands in the file; `begin` only copies what they need and starts the thread.
 //!
 //! Not bit-reproducible: Rerun stamps recording, chunk and row ids with random and wall-clock
 //! parts, so two `.rrd` files of the same run differ in bytes while holding the same data. Use
@@ -346,21 +347,18 @@ impl Recorder for RerunRecorder {
                 "block_rows and blocks_in_flight must be >= 1",
             ));
         }
-        rec.send_recording_name(meta.run_name)
-            .map_err(geometry::rr_err)?;
+        // The static parts (names, styles, course, hull, blueprint) are written by the writer
+        // thread before the first block, so the simulation does not wait for them; an error
+        // there is returned by `finish`.
+        let statics = writer::Statics {
+            run_name: meta.run_name.to_owned(),
+            course: meta.course.to_vec(),
+            course_closed: meta.course_closed,
+            footprint: meta.footprint,
+            open_on: o.open_on,
+            live: matches!(self.target, Target::Viewer(_)),
+        };
         let plots = plots::plots(&meta.signals);
-        geometry::log_series_styles(&rec, &plots)?;
-        geometry::log_scene(&rec, meta, o.elevation_exaggeration)?;
-        geometry::log_temporal_styles(&rec)?;
-        blueprint::blueprint(
-            &meta.signals,
-            &plots,
-            o.open_on,
-            matches!(self.target, Target::Viewer(_)),
-        )
-        .send(&rec, ::rerun::blueprint::BlueprintActivation::default())
-        .map_err(geometry::rr_err)?;
-
         let n = meta.signals.len();
         let lookahead = meta
             .signals
@@ -374,6 +372,7 @@ impl Recorder for RerunRecorder {
         let cfg = WriterConfig {
             signals: meta.signals,
             plots,
+            statics,
             lookahead,
             exaggeration: o.elevation_exaggeration,
             trail_period_s,

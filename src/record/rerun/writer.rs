@@ -11,6 +11,7 @@
 use std::collections::VecDeque;
 use std::sync::Arc;
 
+use ::rerun::blueprint::BlueprintActivation;
 use ::rerun::external::arrow::array::{Float64Array, ListArray};
 use ::rerun::external::arrow::buffer::OffsetBuffer;
 use ::rerun::external::arrow::datatypes::{DataType, Field};
@@ -23,10 +24,15 @@ use ::rerun::{
 use crossbeam::channel::{Receiver, Sender};
 
 use super::block::Block;
+use super::blueprint::blueprint;
 use super::entities::*;
-use super::geometry::{heading_quaternion, log_driven_path, profile_style, rr_err};
+use super::geometry::{
+    heading_quaternion, log_driven_path, log_scene, log_series_styles, log_temporal_styles,
+    profile_style, rr_err,
+};
 use super::plots::Plot;
-use crate::record::{EventLevel, RecordError, SignalSet};
+use super::OpenOn;
+use crate::record::{EventLevel, Footprint, RecordError, RunMeta, SignalSet};
 
 /// A message from the simulation thread to the writer.
 pub(super) enum Msg {
@@ -52,6 +58,8 @@ pub(super) struct WriterConfig {
     pub signals: SignalSet,
     /// The plots; each is one entity with one `Scalars` instance per signal.
     pub plots: Vec<Plot>,
+    /// What the static parts are made of.
+    pub statics: Statics,
     /// Row indices of the look-ahead point's x and y, when both signals exist.
     pub lookahead: Option<(usize, usize)>,
     /// Elevation scale of the 3-D scene.
@@ -88,6 +96,38 @@ fn scalar_column(
     SerializedComponentColumn::new(list, descriptor)
 }
 
+/// An owned copy of what the static parts of a recording need (see [`RunMeta`]), so the writer
+/// thread can write them while the simulation runs.
+pub(super) struct Statics {
+    pub run_name: String,
+    pub course: Vec<[f64; 3]>,
+    pub course_closed: bool,
+    pub footprint: Footprint,
+    pub open_on: OpenOn,
+    /// True for a live viewer (the blueprint follows the newest data).
+    pub live: bool,
+}
+
+/// Writes the recording name, series styles, scene and blueprint.
+fn write_statics(rec: &RecordingStream, cfg: &WriterConfig) -> Result<(), RecordError> {
+    let s = &cfg.statics;
+    rec.send_recording_name(s.run_name.as_str())
+        .map_err(rr_err)?;
+    log_series_styles(rec, &cfg.plots)?;
+    let meta = RunMeta {
+        run_name: &s.run_name,
+        signals: cfg.signals,
+        course: &s.course,
+        course_closed: s.course_closed,
+        footprint: s.footprint,
+    };
+    log_scene(rec, &meta, cfg.exaggeration)?;
+    log_temporal_styles(rec)?;
+    blueprint(&cfg.signals, &cfg.plots, s.open_on, s.live)
+        .send(rec, BlueprintActivation::default())
+        .map_err(rr_err)
+}
+
 /// Course distance, m, to the `distance_cm` timeline's integer.
 #[inline]
 pub(super) fn to_cm(distance_m: f64) -> i64 {
@@ -116,6 +156,7 @@ pub(super) fn run(
         .iter()
         .map(|p| EntityPath::from(p.entity.as_str()))
         .collect();
+    write_statics(&rec, &cfg)?;
     let mut w = Writer {
         rec,
         trail: VecDeque::with_capacity(cfg.trail_points + 1),
