@@ -1,13 +1,21 @@
 //! The writer thread: turns sample blocks into Rerun columns.
 //!
 //! Per block it builds the two time columns once (`sim_time`, `distance_cm`) and calls
-//! `send_columns` once per signal entity (one `Scalars` column each), once for each pose entity
+//! `send_columns` once per plot entity (`plots.rs`: one multi-instance `Scalars` column with
+//! one instance per signal of the plot), once for each pose entity
 //! (`Transform3D` columns of translation and rotation about z), once for the look-ahead point
 //! and once for the trail. `send_columns` bypasses the SDK's row batcher, which is what makes it
 //! ~30x faster than row logging (`reference/rerun-build.md`). Emptied blocks go back to the
 //! simulation thread over the return channel.
 
 use std::collections::VecDeque;
+use std::sync::Arc;
+
+use ::rerun::blueprint::BlueprintActivation;
+use ::rerun::external::arrow::array::{Float64Array, ListArray};
+use ::rerun::external::arrow::buffer::OffsetBuffer;
+use ::rerun::external::arrow::datatypes::{DataType, Field};
+use ::rerun::{ComponentDescriptor, SerializedComponentColumn};
 
 use ::rerun::{
     EntityPath, LineStrip2D, LineStrip3D, LineStrips2D, LineStrips3D, Points2D, Points3D,
@@ -16,9 +24,15 @@ use ::rerun::{
 use crossbeam::channel::{Receiver, Sender};
 
 use super::block::Block;
+use super::blueprint::blueprint;
 use super::entities::*;
-use super::geometry::{heading_quaternion, log_driven_path, profile_style, rr_err};
-use crate::record::{EventLevel, RecordError, SignalSet};
+use super::geometry::{
+    heading_quaternion, log_driven_path, log_scene, log_series_styles, log_temporal_styles,
+    profile_style, rr_err,
+};
+use super::plots::Plot;
+use super::OpenOn;
+use crate::record::{EventLevel, Footprint, RecordError, RunMeta, SignalSet};
 
 /// A message from the simulation thread to the writer.
 pub(super) enum Msg {
@@ -42,6 +56,10 @@ pub(super) enum Msg {
 /// What the writer needs to know about the run.
 pub(super) struct WriterConfig {
     pub signals: SignalSet,
+    /// The plots; each is one entity with one `Scalars` instance per signal.
+    pub plots: Vec<Plot>,
+    /// What the static parts are made of.
+    pub statics: Statics,
     /// Row indices of the look-ahead point's x and y, when both signals exist.
     pub lookahead: Option<(usize, usize)>,
     /// Elevation scale of the 3-D scene.
@@ -50,6 +68,64 @@ pub(super) struct WriterConfig {
     pub trail_period_s: f64,
     /// Points kept in the trail.
     pub trail_points: usize,
+}
+
+/// The `Scalars` column of one plot for the rows of `b`: row `i` holds the values of the
+/// signals at `rows` (one instance each), as the Arrow list array `Scalars::columns` would
+/// build, but gathered straight into one `Float64` buffer (no per-value `Scalar` wrapper, no
+/// second copy when repartitioning).
+fn scalar_column(
+    b: &Block,
+    n_signals: usize,
+    rows: &[usize],
+    descriptor: ComponentDescriptor,
+) -> SerializedComponentColumn {
+    let k = rows.len();
+    let mut values = Vec::with_capacity(b.rows() * k);
+    for row in b.values.chunks_exact(n_signals) {
+        values.extend(rows.iter().map(|&j| row[j]));
+    }
+    let field = Field::new_list_field(DataType::Float64, true);
+    let offsets = OffsetBuffer::from_lengths(std::iter::repeat_n(k, b.rows()));
+    let list = ListArray::new(
+        Arc::new(field),
+        offsets,
+        Arc::new(Float64Array::from(values)),
+        None,
+    );
+    SerializedComponentColumn::new(list, descriptor)
+}
+
+/// An owned copy of what the static parts of a recording need (see [`RunMeta`]), so the writer
+/// thread can write them while the simulation runs.
+pub(super) struct Statics {
+    pub run_name: String,
+    pub course: Vec<[f64; 3]>,
+    pub course_closed: bool,
+    pub footprint: Footprint,
+    pub open_on: OpenOn,
+    /// True for a live viewer (the blueprint follows the newest data).
+    pub live: bool,
+}
+
+/// Writes the recording name, series styles, scene and blueprint.
+fn write_statics(rec: &RecordingStream, cfg: &WriterConfig) -> Result<(), RecordError> {
+    let s = &cfg.statics;
+    rec.send_recording_name(s.run_name.as_str())
+        .map_err(rr_err)?;
+    log_series_styles(rec, &cfg.plots)?;
+    let meta = RunMeta {
+        run_name: &s.run_name,
+        signals: cfg.signals,
+        course: &s.course,
+        course_closed: s.course_closed,
+        footprint: s.footprint,
+    };
+    log_scene(rec, &meta, cfg.exaggeration)?;
+    log_temporal_styles(rec)?;
+    blueprint(&cfg.signals, &cfg.plots, s.open_on, s.live)
+        .send(rec, BlueprintActivation::default())
+        .map_err(rr_err)
 }
 
 /// Course distance, m, to the `distance_cm` timeline's integer.
@@ -76,11 +152,11 @@ pub(super) fn run(
     free_tx: Sender<Block>,
 ) -> Result<(), RecordError> {
     let entities = cfg
-        .signals
-        .signals()
+        .plots
         .iter()
-        .map(|s| EntityPath::from(s.entity))
+        .map(|p| EntityPath::from(p.entity.as_str()))
         .collect();
+    write_statics(&rec, &cfg)?;
     let mut w = Writer {
         rec,
         trail: VecDeque::with_capacity(cfg.trail_points + 1),
@@ -124,12 +200,11 @@ impl Writer {
         let n = self.cfg.signals.len();
         let t = TimeColumn::new_duration_secs(SIM_TIME, b.time_s.iter().copied());
         let d = TimeColumn::new_sequence(DISTANCE_CM, b.distance_m.iter().map(|&m| to_cm(m)));
-        for (j, entity) in self.entities.iter().enumerate() {
-            let column = Scalars::new((0..rows).map(|i| b.values[i * n + j]))
-                .columns_of_unit_batches()
-                .map_err(rr_err)?;
+        let descriptor = Scalars::descriptor_scalars();
+        for (plot, entity) in self.cfg.plots.iter().zip(&self.entities) {
+            let column = scalar_column(b, n, &plot.rows, descriptor.clone());
             self.rec
-                .send_columns(entity.clone(), [t.clone(), d.clone()], column)
+                .send_columns(entity.clone(), [t.clone(), d.clone()], [column])
                 .map_err(rr_err)?;
         }
         self.poses(b, &t, &d)?;
