@@ -437,6 +437,13 @@ pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
         return print_json(&rep);
     }
     print_table(&rep);
+    if vehicle.name.starts_with('<') {
+        println!(
+            "The vehicle is the embedded, uncalibrated estimate set; the set calibrated against \
+             Table 1 runs with\n  tracksim --vehicle calibration/bradley-m2a2.toml compare \
+             --course calibration/munson.toml --driver calibration/pid-follower.toml"
+        );
+    }
     Ok(())
 }
 
