@@ -57,6 +57,8 @@ struct QuasiReport<'a> {
     #[serde(flatten)]
     table: &'a QuasiTable,
     tables: crate::quasi::tables::TableStats,
+    /// The lateral cap in turns, g (`null`: none, the paper's method).
+    turn_limit_g: Option<f64>,
     wall_time_s: f64,
 }
 
@@ -83,12 +85,13 @@ pub fn run(vehicle: &VehicleSource, args: &QuasiArgs) -> anyhow::Result<()> {
     let rep = QuasiReport {
         table: &table,
         tables: *model.tables.stats(),
+        turn_limit_g: args.turn_limit_g,
         wall_time_s: wall.elapsed().as_secs_f64(),
     };
     if args.json {
         return print_json(&rep);
     }
-    print_table(&table);
+    print_table(&table, args.turn_limit_g);
     println!(
         "{} steady points ({} infeasible) in {:.2} s; whole run {:.2} s",
         rep.tables.entries, rep.tables.infeasible, rep.tables.build_s, rep.wall_time_s
@@ -96,9 +99,10 @@ pub fn run(vehicle: &VehicleSource, args: &QuasiArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn print_table(t: &QuasiTable) {
+fn print_table(t: &QuasiTable, turn_limit_g: Option<f64>) {
+    let cap = turn_limit_g.map_or(String::new(), |g| format!(", turns capped at {g} g"));
     println!(
-        "Quasi-dynamic {} ({:?} start); paper = source paper Table 1",
+        "Quasi-dynamic {} ({:?} start{cap}); paper = source paper Table 1",
         t.course, t.start
     );
     let mut table = Table::new();
