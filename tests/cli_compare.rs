@@ -163,3 +163,35 @@ fn the_calibrated_set_with_its_own_driver_file_keeps_40_kph_near_the_quasi_lap()
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("/no/such/driver.toml"), "{err}");
 }
+
+#[test]
+fn a_closed_pipe_ends_the_command_quietly() {
+    // `tracksim quasi | head -0`: the reader is gone before the command prints (the tables take
+    // tens of milliseconds), so its first line goes into a closed pipe. That must end the
+    // process as SIGPIPE does for any Unix filter, without a panic message.
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tracksim"))
+        .args(["quasi", "--speeds", "20,30"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("runs");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        assert_eq!(
+            out.status.signal(),
+            Some(libc_sigpipe()),
+            "{:?}",
+            out.status
+        );
+    }
+}
+
+/// SIGPIPE's number (POSIX systems: Linux, the BSDs, macOS).
+#[cfg(unix)]
+const SIGPIPE: i32 = 13;
