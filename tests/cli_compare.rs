@@ -183,12 +183,7 @@ fn a_closed_pipe_ends_the_command_quietly() {
     #[cfg(unix)]
     {
         use std::os::unix::process::ExitStatusExt;
-        assert_eq!(
-            out.status.signal(),
-            Some(libc_sigpipe()),
-            "{:?}",
-            out.status
-        );
+        assert_eq!(out.status.signal(), Some(SIGPIPE), "{:?}", out.status);
     }
 }
 
