@@ -82,15 +82,6 @@ impl CompareArgs {
     }
 }
 
-/// Average speed and fuel of one method at one target.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct Method {
-    /// Average speed, km/h.
-    pub avg_speed_kph: f64,
-    /// Fuel economy, L/100 km.
-    pub fuel_l_per_100km: f64,
-}
-
 /// The dynamic lap's figures.
 #[derive(Debug, Clone, Serialize)]
 pub struct Dynamic {
@@ -122,9 +113,9 @@ pub struct CompareRow {
     /// Target speed, km/h.
     pub target_kph: f64,
     /// Quasi-dynamic, course curvature set to zero.
-    pub quasi_no_steer: Method,
+    pub quasi_no_steer: Side,
     /// Quasi-dynamic with steering.
-    pub quasi_steer: Method,
+    pub quasi_steer: Side,
     /// Dynamic lap with the PID driver.
     pub dynamic: Dynamic,
     /// The paper's Table 1 row at this target, if any.
@@ -169,13 +160,6 @@ pub struct CompareReport {
     pub timing: Timing,
     /// Files written.
     pub written: Vec<String>,
-}
-
-fn method(s: &Side) -> Method {
-    Method {
-        avg_speed_kph: s.avg_speed_kph,
-        fuel_l_per_100km: s.fuel_l_per_100km,
-    }
 }
 
 /// One dynamic lap's results: report, closed-throttle fuel, per-metre speed, recording.
@@ -367,8 +351,8 @@ pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
             };
             CompareRow {
                 target_kph: q.target_kph,
-                quasi_no_steer: method(&q.no_steer),
-                quasi_steer: method(&q.steer),
+                quasi_no_steer: q.no_steer,
+                quasi_steer: q.steer,
                 dynamic_vs_quasi_pct: 100.0
                     * (dynamic.fuel_l_per_100km / q.steer.fuel_l_per_100km - 1.0),
                 quasi_vs_paper_pct: q
@@ -437,7 +421,7 @@ pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
         return print_json(&rep);
     }
     print_table(&rep);
-    if vehicle.name.starts_with('<') {
+    if vehicle.is_embedded() {
         println!(
             "The vehicle is the embedded, uncalibrated estimate set; the set calibrated against \
              Table 1 runs with\n  tracksim --vehicle calibration/bradley-m2a2.toml compare \
