@@ -170,7 +170,7 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
     let rp = args.out.join("fit-report.md");
     write(&rp, &md)?;
     if args.in_place {
-        let vpath = if vehicle.name.starts_with('<') {
+        let vpath = if vehicle.is_embedded() {
             PathBuf::from("vehicles/bradley-m2a2.toml")
         } else {
             PathBuf::from(&vehicle.name)

@@ -121,6 +121,11 @@ pub struct VehicleSource {
 }
 
 impl VehicleSource {
+    /// True for the embedded default vehicle (no `--vehicle` file).
+    pub fn is_embedded(&self) -> bool {
+        self.name == BRADLEY_M2A2_NAME
+    }
+
     /// The embedded default or the named file.
     pub fn from_arg(path: Option<&std::path::Path>) -> anyhow::Result<Self> {
         match path {
