@@ -842,6 +842,24 @@ mod tests {
         assert!((a - b).abs() < 1e-3, "{a} {b}");
     }
 
+    /// The free engine's closed-throttle equilibrium speed, rad/s: where the net torque crosses
+    /// zero between the bottom of the idle droop band and the idle speed (bisection, 100 halvings).
+    fn closed_throttle_equilibrium(e: &Engine, s: &EngineSpec) -> f64 {
+        let (mut lo, mut hi) = (
+            rpm_to_radps(s.idle_rpm - s.idle_droop_rpm),
+            e.idle_speed_radps(),
+        );
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if e.torque(mid, 0.0).net_nm > 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        lo
+    }
+
     #[test]
     fn idle_governor_holds_idle_against_the_accessory_load() {
         // Free engine at closed throttle: find where net torque is zero (bisection) — it must be
@@ -853,26 +871,18 @@ mod tests {
         let mut s = spec();
         s.accessories.constant_power_w = PRE_CALIBRATION_ACCESSORY_W;
         let e = Engine::from_spec(&s, &Checker::new("test").sub("engine")).unwrap();
-        let (mut lo, mut hi) = (
-            rpm_to_radps(s.idle_rpm - s.idle_droop_rpm),
-            e.idle_speed_radps(),
-        );
-        assert!(e.torque(lo, 0.0).net_nm > 0.0 && e.torque(hi, 0.0).net_nm < 0.0);
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            if e.torque(mid, 0.0).net_nm > 0.0 {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
-        let n_eq = radps_to_rpm(lo);
+        // the net torque changes sign across the droop band (so the bisection brackets a root)
+        let lo = rpm_to_radps(s.idle_rpm - s.idle_droop_rpm);
+        assert!(e.torque(lo, 0.0).net_nm > 0.0);
+        assert!(e.torque(e.idle_speed_radps(), 0.0).net_nm < 0.0);
+        let w_eq = closed_throttle_equilibrium(&e, &s);
+        let n_eq = radps_to_rpm(w_eq);
         assert!(
             n_eq > s.idle_rpm - s.idle_droop_rpm && n_eq < s.idle_rpm,
             "{n_eq}"
         );
         // Out-of-sample check (TVE §5.5): idle fuel 4–6 L/h with accessories.
-        let lph = e.fuel_lph(lo, &e.torque(lo, 0.0));
+        let lph = e.fuel_lph(w_eq, &e.torque(w_eq, 0.0));
         assert!(
             (4.0..=6.0).contains(&lph),
             "idle fuel {lph} L/h at {n_eq} rpm"
@@ -895,23 +905,14 @@ mod tests {
         .unwrap()
         .engine;
         let e = Engine::from_spec(&s, &Checker::new("test").sub("engine")).unwrap();
-        let (mut lo, mut hi) = (
-            rpm_to_radps(s.idle_rpm - s.idle_droop_rpm),
-            e.idle_speed_radps(),
-        );
         assert!(
-            e.torque(lo, 0.0).net_nm > 0.0,
+            e.torque(rpm_to_radps(s.idle_rpm - s.idle_droop_rpm), 0.0)
+                .net_nm
+                > 0.0,
             "the governor still holds idle"
         );
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            if e.torque(mid, 0.0).net_nm > 0.0 {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
-        let lph = e.fuel_lph(lo, &e.torque(lo, 0.0));
+        let w_eq = closed_throttle_equilibrium(&e, &s);
+        let lph = e.fuel_lph(w_eq, &e.torque(w_eq, 0.0));
         assert!(lph > 6.0 && lph < 10.0, "idle fuel {lph} L/h");
     }
 
