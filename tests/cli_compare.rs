@@ -3,12 +3,8 @@
 
 use std::process::Command;
 
-fn tracksim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_tracksim"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+mod common;
+use common::tracksim;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = tracksim(args);

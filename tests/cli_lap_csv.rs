@@ -1,14 +1,8 @@
 //! `tracksim lap --csv FILE`: every recorded signal as one CSV row per recorded step, with a
 //! header naming each signal and its unit; refused together with a Rerun target.
 
-use std::process::Command;
-
-fn tracksim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_tracksim"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+mod common;
+use common::tracksim;
 
 #[test]
 fn lap_csv_has_a_header_with_units_and_rows_at_the_recording_rate() {

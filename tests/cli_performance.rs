@@ -1,19 +1,13 @@
 //! `tracksim performance --plots DIR`: three PNG files written, and a clear error for a bad folder.
 
-use std::process::Command;
-
 /// First eight bytes of every PNG file (PNG specification, section 5.2).
 const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', 0x0d, 0x0a, 0x1a, 0x0a];
 /// Smallest size a plot with axes, labels and a curve has: a blank 1024 x 640 RGB image
 /// deflates to about 3.3 kB, the plots are 45-65 kB.
 const MIN_PLOT_BYTES: u64 = 15_000;
 
-fn tracksim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_tracksim"))
-        .args(args)
-        .output()
-        .expect("run tracksim")
-}
+mod common;
+use common::tracksim;
 
 #[test]
 fn plots_are_written_as_png() {

@@ -1,13 +1,7 @@
 //! `tracksim transmission --json`: the public contract fields, and clear errors for bad input.
 
-use std::process::Command;
-
-fn tracksim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_tracksim"))
-        .args(args)
-        .output()
-        .expect("run tracksim")
-}
+mod common;
+use common::tracksim;
 
 #[test]
 fn json_has_the_contract_fields() {

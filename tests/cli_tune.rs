@@ -1,8 +1,6 @@
 //! `tracksim tune` writes a driver file that `tracksim lap --driver` reads back with the same
 //! gains; bad driver files give errors naming the file and key.
 
-use std::process::Command;
-
 use drivers::TuningRule;
 use tracksim::sim::driver_file::DriverFile;
 use tracksim::sim::plant::Ground;
@@ -10,12 +8,8 @@ use tracksim::sim::tune::{relay_speed_loop, robust_speed_loop_gains};
 use tracksim::vehicle::model::Vehicle;
 use tracksim::vehicle::resistance::Grade;
 
-fn tracksim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_tracksim"))
-        .args(args)
-        .output()
-        .expect("the tracksim binary runs")
-}
+mod common;
+use common::tracksim;
 
 fn lap_json(driver: &str, kph: &str) -> serde_json::Value {
     let out = tracksim(&[

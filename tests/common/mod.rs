@@ -19,3 +19,11 @@ pub fn bradley() -> (TransmissionFile, Transmission) {
 
 /// Rated engine speed of the Bradley, rad/s (600 hp at 2600 rpm, FM 3-22.1).
 pub const W_RATED: f64 = 2600.0 * std::f64::consts::PI / 30.0;
+
+/// Runs the `tracksim` binary of this build with `args` and collects its output.
+pub fn tracksim(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_tracksim"))
+        .args(args)
+        .output()
+        .expect("the tracksim binary runs")
+}
