@@ -1,6 +1,7 @@
 //! A full Munson lap at 30 km/h with the PID path follower (speed-loop gains from the driver
 //! file's schedule), without recording and with the default-rate CSV-free null path vs the
-//! Rerun file recorder. Issue target: at least 5,000x real time; recording adds at most 50 %.
+//! Rerun file recorder (all plots as components of one `signals` entity). Issue target: at
+//! least 5,000x real time; recording adds at most 50 %.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use tracksim::cli::record_run::{RecordTarget, RunRecorder};

@@ -141,16 +141,32 @@ import sys, json
 from rerun.experimental import RrdReader
 rows = {}
 values = []
-for chunk in RrdReader(sys.argv[1]).stream():
+reader = RrdReader(sys.argv[1])
+for chunk in reader.stream():
     rb = chunk.to_record_batch()
     e = str(chunk.entity_path)
     rows[e] = rows.get(e, 0) + rb.num_rows
-    if e == "/engine/speed" and "Scalars:scalars" in rb.schema.names and "sim_time" in rb.schema.names:
+    # Every plot is a component of /signals; engine speed is alone in its plot (the only rpm
+    # signal of the engine), so the component is named by its path and holds one instance.
+    if e == "/signals" and "engine/speed" in rb.schema.names and "sim_time" in rb.schema.names:
         t = rb.column("sim_time").to_pylist()
-        v = rb.column("Scalars:scalars").to_pylist()
+        v = rb.column("engine/speed").to_pylist()
         values += [(tt.total_seconds() if hasattr(tt, "total_seconds") else tt, vv[0]) for tt, vv in zip(t, v)]
 values.sort()
-print(json.dumps({"rows": rows, "first": repr(values[0][1]), "last": repr(values[-1][1]), "n": len(values)}))
+# The plot components of /signals, and the components the blueprint's views map onto.
+plotted = set()
+for chunk in reader.stream():
+    if str(chunk.entity_path) == "/signals":
+        plotted |= {n for n in chunk.to_record_batch().schema.names if "/" in n}
+mapped = []
+for chunk in reader.stream(store=reader.blueprints()[0]):
+    rb = chunk.to_record_batch()
+    for n in rb.schema.names:
+        if n.endswith("component_map"):
+            for row in rb.column(n).to_pylist():
+                mapped += [m["source_component"] for m in row if m["target"] == "Scalars:scalars"]
+print(json.dumps({"rows": rows, "first": repr(values[0][1]), "last": repr(values[-1][1]), "n": len(values),
+                  "plotted": sorted(plotted), "mapped": sorted(mapped)}))
 "#;
     let out = Command::new(&py)
         .args(["-c", script])
@@ -173,6 +189,15 @@ print(json.dumps({"rows": rows, "first": repr(values[0][1]), "last": repr(values
     );
     assert_eq!(report["rows"]["/map/vehicle"], rows, "{report}");
     assert_eq!(report["rows"]["/events"], 2, "{report}");
+    assert_eq!(
+        report["rows"]["/signals"], rows,
+        "one signals row per sample: {report}"
+    );
+    // Each plot view maps its visualizer onto exactly one plot component, and every plot
+    // component has one view: a component nobody maps would be recorded but never drawn.
+    let plotted = report["plotted"].as_array().unwrap();
+    assert!(plotted.len() > 5, "{report}");
+    assert_eq!(report["mapped"], report["plotted"], "{report}");
     // 100 profile points plus the style row at the first point.
     assert_eq!(report["rows"]["/vehicle/speed/quasi"], 101, "{report}");
 }

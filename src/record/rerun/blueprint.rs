@@ -2,16 +2,21 @@
 //!
 //! Left column: the 2-D top-view map (course, driven path, trail, vehicle, look-ahead), the
 //! 3-D view (course with elevation, hull box) and the event log. Right: one tab per subsystem
-//! (first entity segment, in signal-set order); inside a tab one view per plot (`plots.rs`:
+//! (first path segment, in signal-set order); inside a tab one view per plot (`plots.rs`:
 //! signals that share a unit, such as left and right track speeds), each on its own value axis.
+//! A plot's series are a component of the one `signals` entity, so each view maps its
+//! visualizer onto that component; without this blueprint the viewer would not know to plot
+//! them (reset the layout and re-open the file to get it back).
 
 use ::rerun::blueprint::components::{PanelState, PlayState};
 use ::rerun::blueprint::{
     Blueprint, BlueprintPanel, ContainerLike, Grid, Horizontal, SelectionPanel, Spatial2DView,
-    Spatial3DView, Tabs, TextLogView, TimePanel, TimeSeriesView, Vertical,
+    Spatial3DView, Tabs, TextLogView, TimePanel, TimeSeriesView, Vertical, VisualizableArchetype,
+    VisualizerComponentMapping,
 };
 
-use super::entities::{DISTANCE_CM, EVENTS, MAP, SIM_TIME, WORLD};
+use super::entities::{DISTANCE_CM, EVENTS, MAP, SIGNALS, SIM_TIME, WORLD};
+use super::geometry::series_style;
 use super::plots::Plot;
 use super::OpenOn;
 use crate::record::SignalSet;
@@ -23,16 +28,24 @@ const COLUMN_SHARES: [f32; 2] = [2.0, 3.0];
 /// Row shares of map, 3-D view and event log in the left column.
 const LEFT_ROW_SHARES: [f32; 3] = [3.0, 2.0, 1.0];
 
+/// The `SeriesLines` visualizer's scalar input, which a plot view maps onto the plot's
+/// component of [`SIGNALS`].
+const SCALARS_INPUT: &str = "Scalars:scalars";
+
+/// A plot's view: the plot's component of [`SIGNALS`] (its visualizer reads that component and
+/// carries the series names and colours) and any profile logged under one of its signals
+/// (`vehicle/speed/quasi`, a `Scalars` entity drawn with its own style).
 fn plot_view(plot: &Plot) -> ContainerLike {
-    // `/**` also takes a profile logged under a signal (`vehicle/speed/quasi`): under the
-    // plot's entity for a plot of one, under each signal's own path otherwise.
-    let mut contents = vec![format!("+ /{}/**", plot.entity)];
-    if plot.signals.len() > 1 {
-        contents.extend(plot.signals.iter().map(|s| format!("+ /{}/**", s.entity)));
-    }
+    let mut contents = vec![format!("+ /{SIGNALS}")];
+    contents.extend(plot.signals.iter().map(|s| format!("+ /{}/**", s.entity)));
+    let visualizer = series_style(plot).visualizer().with_mappings([
+        VisualizerComponentMapping::new_source_component(SCALARS_INPUT, plot.component.as_str())
+            .into(),
+    ]);
     TimeSeriesView::new(plot.title())
         .with_origin("/")
         .with_contents(contents)
+        .with_override(SIGNALS, visualizer)
         .into()
 }
 

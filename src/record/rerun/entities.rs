@@ -1,8 +1,11 @@
 //! Entity paths and timeline names of a tracksim recording.
 //!
-//! Signals keep their own entity paths (`engine/speed`, ...). Geometry lives under two roots of
-//! its own, because the 2-D map and the 3-D scene are different spaces: `world/` is east-north-
-//! up in metres with elevation (times the exaggeration), `map/` is the flat top view.
+//! Every time-series signal is written to one entity, [`SIGNALS`], one component per plot
+//! (`plots.rs`), so each sample row carries its row id and two time indexes once, not once per
+//! plot. Profiles (`vehicle/speed/quasi`) are entities of their own, under the overlaid signal's
+//! name. Geometry lives under two roots of its own, because the 2-D map and the 3-D scene are
+//! different spaces: `world/` is east-north-up in metres with elevation (times the
+//! exaggeration), `map/` is the flat top view.
 
 /// Timeline of simulated time (a duration timeline, seconds).
 pub const SIM_TIME: &str = "sim_time";
@@ -10,6 +13,12 @@ pub const SIM_TIME: &str = "sim_time";
 /// centimetres (a sequence timeline): 1 cm resolution separates 50 Hz samples down to 0.5 m/s.
 /// The dynamic run and the quasi-dynamic per-metre profile overlay on it.
 pub const DISTANCE_CM: &str = "distance_cm";
+
+/// The entity that holds every plot's series: one component per plot, named by the plot
+/// (`tracks/speed`), each a multi-instance `Float64` list with one instance per signal. The
+/// blueprint maps each plot view's `SeriesLines` visualizer onto its component (Rerun's
+/// "plot any scalar" component mapping, 0.30 and later).
+pub const SIGNALS: &str = "signals";
 
 /// Root of the 3-D scene (carries the Z-up view coordinates).
 pub const WORLD: &str = "world";

@@ -1,4 +1,4 @@
-//! Static parts of a recording: series styling, course geometry, hull shapes, coordinate frames;
+//! Static parts of a recording: series styles, course geometry, hull shapes, coordinate frames;
 //! and the pose conversion shared by the writer.
 
 use ::rerun::{
@@ -60,18 +60,15 @@ pub(super) fn heading_quaternion(heading: f64) -> Quaternion {
     Quaternion::from_xyzw([0.0, 0.0, half.sin() as f32, half.cos() as f32])
 }
 
-/// Logs the static names and colours of every plot's series: one `SeriesLines` entry per
-/// instance of the plot's multi-instance `Scalars` column, in the plot's signal order.
-pub(super) fn log_series_styles(rec: &RecordingStream, plots: &[Plot]) -> Result<(), RecordError> {
-    for plot in plots {
-        let style = SeriesLines::new()
-            .with_names(plot.signals.iter().map(Signal::display_name))
-            .with_colors((0..plot.signals.len()).map(series_color))
-            .with_widths(vec![SERIES_WIDTH_UI; plot.signals.len()]);
-        rec.log_static(plot.entity.as_str(), &style)
-            .map_err(rr_err)?;
-    }
-    Ok(())
+/// The names and colours of a plot's series: one `SeriesLines` entry per instance of the
+/// plot's multi-instance column, in the plot's signal order. The blueprint sets it as the
+/// plot view's visualizer override (`blueprint.rs`), since the column is a component of the
+/// shared [`SIGNALS`] entity rather than an entity of its own.
+pub(super) fn series_style(plot: &Plot) -> SeriesLines {
+    SeriesLines::new()
+        .with_names(plot.signals.iter().map(Signal::display_name))
+        .with_colors((0..plot.signals.len()).map(series_color))
+        .with_widths(vec![SERIES_WIDTH_UI; plot.signals.len()])
 }
 
 /// The style of a profile series (`signal` when it overlays one). The writer logs it on the

@@ -1,14 +1,17 @@
-//! Which signals share one plot, and the Rerun entity each plot's series are written to.
+//! Which signals share one plot, and the Rerun component each plot's series are written to.
 //!
 //! Signals of one subsystem that share a unit share one plot (left and right track speeds
-//! together). Each plot is also one Rerun entity: a multi-instance `Scalars` column with one
-//! instance per signal, named by a `SeriesLines` legend entry each. One chunk per plot instead
-//! of one per signal means each sample row carries its two time indexes and its row id once per
-//! plot, not once per signal; that is most of a recording's bytes (value 8 bytes; row id 16,
-//! two times 16, list offset 4), so it is most of the writer's encoding and compression work.
+//! together). Each plot is one component of the [`SIGNALS`](super::entities::SIGNALS) entity: a
+//! multi-instance `Float64` list with one instance per signal, named by a `SeriesLines` legend
+//! entry each. All plots in one entity means each sample row carries its two time indexes and
+//! its row id once, not once per plot or per signal. Those were most of a recording's bytes
+//! (value 8 bytes; row id 16, two times 16, list offset 4 for each entity of a row), so most of
+//! the writer's encoding and compression work: with one entity per plot (28 for a lap) a lap
+//! recorded at 50 Hz was 17.4 MB.
 //!
-//! A plot of one signal keeps the signal's own entity path (`vehicle/speed`, `fuel/rate`), so a
-//! profile keyed by that path (`vehicle/speed/quasi`) sits under the plot's entity.
+//! A plot of one signal is named by the signal's own path (`vehicle/speed`, `fuel/rate`), and a
+//! profile keyed by that path is the entity `vehicle/speed/quasi`, which the plot's view also
+//! shows.
 
 use crate::record::{Signal, SignalSet};
 
@@ -17,9 +20,9 @@ use crate::record::{Signal, SignalSet};
 /// (hundreds of metres) would be a flat line on the shared axis.
 pub(crate) const OWN_PLOT: &[&str] = &["driver/cross_track"];
 
-/// Longest entity name made by joining the signals' path tails (`driver/throttle_brake_steer`);
+/// Longest plot name made by joining the signals' path tails (`driver/throttle_brake_steer`);
 /// a longer join names the plot after its first signal (`transmission/range_and_6_more`), as a
-/// path of 80 characters would be unreadable in the viewer's entity tree.
+/// name of 80 characters would be unreadable in the viewer's legend and component list.
 const MAX_JOINED_NAME_CHARS: usize = 40;
 
 /// One time-series plot: the signals of one subsystem that share a unit.
@@ -31,9 +34,10 @@ pub(crate) struct Plot {
     pub signals: Vec<Signal>,
     /// Row index (in the signal set) of each signal of `signals`.
     pub rows: Vec<usize>,
-    /// The entity the plot's series are written to: the signal's own path for a plot of one,
-    /// else a path derived from the signals' paths (see [`plots`]).
-    pub entity: String,
+    /// The component of the `signals` entity the plot's series are written to (and its name in
+    /// the viewer): the signal's own path for a plot of one, else a path derived from the
+    /// signals' paths (see [`plots`]).
+    pub component: String,
 }
 
 impl Plot {
@@ -51,7 +55,7 @@ fn own_plot(s: &Signal) -> bool {
 /// Groups the set into plots: one per (subsystem, unit), in order of first appearance; each
 /// signal in [`OWN_PLOT`] alone.
 ///
-/// The entity of a plot of several signals is the signals' common leading path segments
+/// The component name of a plot of several signals is the signals' common leading path segments
 /// followed by one name, the first of these that is unused:
 /// 1. the common word prefix or suffix of the remaining paths (`tracks/left/speed` and
 ///    `tracks/right/speed` give `tracks/speed`; `engine/torque_gross` and `engine/torque_net`
@@ -61,8 +65,9 @@ fn own_plot(s: &Signal) -> bool {
 ///    (`transmission/range_and_6_more`);
 /// 3. that name with `_plot` appended, as often as needed.
 ///
-/// "Unused" means neither equal to, nor a path prefix of, nor nested under any signal's entity
-/// or an earlier plot's entity, so plots, signals and profiles under signals never mix.
+/// "Unused" means neither equal to, nor a path prefix of, nor nested under any signal's path
+/// or an earlier plot's name, so a name means one thing: a plot's, a signal's, or (under a
+/// signal) a profile's.
 pub(crate) fn plots(set: &SignalSet) -> Vec<Plot> {
     let mut plots: Vec<Plot> = Vec::new();
     for (row, s) in set.signals().iter().enumerate() {
@@ -82,16 +87,16 @@ pub(crate) fn plots(set: &SignalSet) -> Vec<Plot> {
                 group: s.group(),
                 signals: vec![*s],
                 rows: vec![row],
-                entity: String::new(),
+                component: String::new(),
             }),
         }
     }
     let mut taken: Vec<String> = set.signals().iter().map(|s| s.entity.to_owned()).collect();
     for p in &mut plots {
-        p.entity = if p.signals.len() == 1 {
+        p.component = if p.signals.len() == 1 {
             p.signals[0].entity.to_owned()
         } else {
-            let name = plot_entity(&p.signals, &taken);
+            let name = plot_name(&p.signals, &taken);
             taken.push(name.clone());
             name
         };
@@ -105,8 +110,8 @@ fn overlaps(a: &str, b: &str) -> bool {
     a == b || nested(a, b) || nested(b, a)
 }
 
-/// The entity of a plot of several signals; see [`plots`].
-fn plot_entity(signals: &[Signal], taken: &[String]) -> String {
+/// The component name of a plot of several signals; see [`plots`].
+fn plot_name(signals: &[Signal], taken: &[String]) -> String {
     let paths: Vec<Vec<&str>> = signals
         .iter()
         .map(|s| s.entity.split('/').collect())
@@ -188,10 +193,10 @@ mod tests {
         let p = plots(&SignalSet::new(SET));
         let shape: Vec<(&str, &[usize], &str)> = p
             .iter()
-            .map(|p| (p.group, p.rows.as_slice(), p.entity.as_str()))
+            .map(|p| (p.group, p.rows.as_slice(), p.component.as_str()))
             .collect();
         // vehicle speed stays apart from the track speeds despite the shared unit, and keeps
-        // its own entity (profiles overlay it there).
+        // its own name (its profiles are entities under that path).
         assert_eq!(
             shape,
             vec![
@@ -219,11 +224,11 @@ mod tests {
                 "look-ahead east, look-ahead north [m]"
             ]
         );
-        assert_eq!(p[1].entity, "driver/lookahead");
+        assert_eq!(p[1].component, "driver/lookahead");
     }
 
     #[test]
-    fn plot_entities_avoid_signal_paths_and_stay_short() {
+    fn plot_names_avoid_signal_paths_and_stay_short() {
         const S: &[Signal] = &[
             // A shared suffix that is itself a signal of another unit: not reused.
             Signal::new("vehicle/accel", "acceleration", "m/s²"),
@@ -241,9 +246,9 @@ mod tests {
         ];
         let set = SignalSet::new(S);
         let p = plots(&set);
-        let entities: Vec<&str> = p.iter().map(|p| p.entity.as_str()).collect();
+        let names: Vec<&str> = p.iter().map(|p| p.component.as_str()).collect();
         assert_eq!(
-            entities,
+            names,
             [
                 "vehicle/accel",
                 "vehicle/yaw_accel_engine_accel",
@@ -251,8 +256,8 @@ mod tests {
                 "transmission/range_and_4_more",
             ]
         );
-        for (i, a) in entities.iter().enumerate() {
-            for b in &entities[i + 1..] {
+        for (i, a) in names.iter().enumerate() {
+            for b in &names[i + 1..] {
                 assert!(!overlaps(a, b), "{a} vs {b}");
             }
             if p[i].signals.len() > 1 {
@@ -268,10 +273,10 @@ mod plant_tests {
     use crate::record::synthetic::CircleRun;
     use crate::sim::signals::plant_signal_set;
 
-    /// The recorded signal sets: every signal in exactly one plot, and every plot entity a
-    /// distinct path that no other plot entity or foreign signal nests with.
+    /// The recorded signal sets: every signal in exactly one plot, and every plot name a
+    /// distinct path that no other plot name or foreign signal nests with.
     #[test]
-    fn every_signal_lands_in_one_plot_with_a_distinct_entity() {
+    fn every_signal_lands_in_one_plot_with_a_distinct_name() {
         for set in [plant_signal_set(), CircleRun::signals()] {
             let p = plots(&set);
             let mut rows: Vec<usize> = p.iter().flat_map(|p| p.rows.clone()).collect();
@@ -280,18 +285,18 @@ mod plant_tests {
             for (i, a) in p.iter().enumerate() {
                 for b in &p[i + 1..] {
                     assert!(
-                        !overlaps(&a.entity, &b.entity),
+                        !overlaps(&a.component, &b.component),
                         "{} vs {}",
-                        a.entity,
-                        b.entity
+                        a.component,
+                        b.component
                     );
                 }
                 for s in set.signals() {
                     if !a.signals.contains(s) {
                         assert!(
-                            !overlaps(&a.entity, s.entity),
+                            !overlaps(&a.component, s.entity),
                             "{} vs {}",
-                            a.entity,
+                            a.component,
                             s.entity
                         );
                     }

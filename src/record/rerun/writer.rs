@@ -1,8 +1,9 @@
 //! The writer thread: turns sample blocks into Rerun columns.
 //!
 //! Per block it builds the two time columns once (`sim_time`, `distance_cm`) and calls
-//! `send_columns` once per plot entity (`plots.rs`: one multi-instance `Scalars` column with
-//! one instance per signal of the plot), once for each pose entity
+//! `send_columns` once for the [`SIGNALS`] entity with one component column per plot
+//! (`plots.rs`: a multi-instance `Float64` list with one instance per signal of the plot), once
+//! for each pose entity
 //! (`Transform3D` columns of translation and rotation about z), once for the look-ahead point
 //! and once for the trail. `send_columns` bypasses the SDK's row batcher, which is what makes it
 //! ~30x faster than row logging (`reference/rerun-build.md`). Emptied blocks go back to the
@@ -12,14 +13,15 @@ use std::collections::VecDeque;
 use std::sync::Arc;
 
 use ::rerun::blueprint::BlueprintActivation;
+use ::rerun::components::Scalar;
 use ::rerun::external::arrow::array::{Float64Array, ListArray};
 use ::rerun::external::arrow::buffer::OffsetBuffer;
 use ::rerun::external::arrow::datatypes::{DataType, Field};
-use ::rerun::{ComponentDescriptor, SerializedComponentColumn};
+use ::rerun::{Component, ComponentDescriptor, ComponentIdentifier, SerializedComponentColumn};
 
 use ::rerun::{
-    EntityPath, LineStrip2D, LineStrip3D, LineStrips2D, LineStrips3D, Points2D, Points3D,
-    RecordingStream, Scalars, TextLog, TimeColumn, Transform3D,
+    LineStrip2D, LineStrip3D, LineStrips2D, LineStrips3D, Points2D, Points3D, RecordingStream,
+    Scalars, TextLog, TimeColumn, Transform3D,
 };
 use crossbeam::channel::{Receiver, Sender};
 
@@ -27,8 +29,7 @@ use super::block::Block;
 use super::blueprint::blueprint;
 use super::entities::*;
 use super::geometry::{
-    heading_quaternion, log_driven_path, log_scene, log_series_styles, log_temporal_styles,
-    profile_style, rr_err,
+    heading_quaternion, log_driven_path, log_scene, log_temporal_styles, profile_style, rr_err,
 };
 use super::plots::Plot;
 use super::OpenOn;
@@ -56,7 +57,7 @@ pub(super) enum Msg {
 /// What the writer needs to know about the run.
 pub(super) struct WriterConfig {
     pub signals: SignalSet,
-    /// The plots; each is one entity with one `Scalars` instance per signal.
+    /// The plots; each is one component of [`SIGNALS`] with one instance per signal.
     pub plots: Vec<Plot>,
     /// What the static parts are made of.
     pub statics: Statics,
@@ -70,10 +71,10 @@ pub(super) struct WriterConfig {
     pub trail_points: usize,
 }
 
-/// The `Scalars` column of one plot for the rows of `b`: row `i` holds the values of the
-/// signals at `rows` (one instance each), as the Arrow list array `Scalars::columns` would
-/// build, but gathered straight into one `Float64` buffer (no per-value `Scalar` wrapper, no
-/// second copy when repartitioning).
+/// The column of one plot for the rows of `b`: row `i` holds the values of the signals at
+/// `rows` (one instance each), the Arrow list array `Scalars::columns` would build, but
+/// gathered straight into one `Float64` buffer (no per-value `Scalar` wrapper, no second copy
+/// when repartitioning).
 fn scalar_column(
     b: &Block,
     n_signals: usize,
@@ -96,6 +97,14 @@ fn scalar_column(
     SerializedComponentColumn::new(list, descriptor)
 }
 
+/// The component a plot is written to: named by the plot, typed as Rerun's `Scalar` so the
+/// viewer formats its values as numbers. No archetype: the blueprint's component mapping, not
+/// an archetype, tells the plot view's `SeriesLines` visualizer to read it.
+fn plot_descriptor(plot: &Plot) -> Result<ComponentDescriptor, RecordError> {
+    let id = ComponentIdentifier::try_new(plot.component.as_str()).map_err(rr_err)?;
+    Ok(ComponentDescriptor::partial(id).with_component_type(Scalar::name()))
+}
+
 /// An owned copy of what the static parts of a recording need (see [`RunMeta`]), so the writer
 /// thread can write them while the simulation runs.
 pub(super) struct Statics {
@@ -113,7 +122,6 @@ fn write_statics(rec: &RecordingStream, cfg: &WriterConfig) -> Result<(), Record
     let s = &cfg.statics;
     rec.send_recording_name(s.run_name.as_str())
         .map_err(rr_err)?;
-    log_series_styles(rec, &cfg.plots)?;
     let meta = RunMeta {
         run_name: &s.run_name,
         signals: cfg.signals,
@@ -138,7 +146,8 @@ pub(super) fn to_cm(distance_m: f64) -> i64 {
 struct Writer {
     rec: RecordingStream,
     cfg: WriterConfig,
-    entities: Vec<EntityPath>,
+    /// One descriptor per plot, in plot order.
+    descriptors: Vec<ComponentDescriptor>,
     trail: VecDeque<[f32; 3]>,
     next_trail_s: f64,
     path: Vec<[f32; 2]>,
@@ -151,17 +160,17 @@ pub(super) fn run(
     rx: Receiver<Msg>,
     free_tx: Sender<Block>,
 ) -> Result<(), RecordError> {
-    let entities = cfg
+    let descriptors = cfg
         .plots
         .iter()
-        .map(|p| EntityPath::from(p.entity.as_str()))
-        .collect();
+        .map(plot_descriptor)
+        .collect::<Result<_, _>>()?;
     write_statics(&rec, &cfg)?;
     let mut w = Writer {
         rec,
         trail: VecDeque::with_capacity(cfg.trail_points + 1),
         cfg,
-        entities,
+        descriptors,
         next_trail_s: f64::NEG_INFINITY,
         path: Vec::new(),
     };
@@ -200,13 +209,15 @@ impl Writer {
         let n = self.cfg.signals.len();
         let t = TimeColumn::new_duration_secs(SIM_TIME, b.time_s.iter().copied());
         let d = TimeColumn::new_sequence(DISTANCE_CM, b.distance_m.iter().map(|&m| to_cm(m)));
-        let descriptor = Scalars::descriptor_scalars();
-        for (plot, entity) in self.cfg.plots.iter().zip(&self.entities) {
-            let column = scalar_column(b, n, &plot.rows, descriptor.clone());
-            self.rec
-                .send_columns(entity.clone(), [t.clone(), d.clone()], [column])
-                .map_err(rr_err)?;
-        }
+        let columns = self
+            .cfg
+            .plots
+            .iter()
+            .zip(&self.descriptors)
+            .map(|(plot, descriptor)| scalar_column(b, n, &plot.rows, descriptor.clone()));
+        self.rec
+            .send_columns(SIGNALS, [t.clone(), d.clone()], columns)
+            .map_err(rr_err)?;
         self.poses(b, &t, &d)?;
         self.lookahead(b)?;
         self.trail(b)
