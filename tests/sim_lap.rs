@@ -97,3 +97,60 @@ fn no_fuel_bump_at_30_kph_from_a_speed_loop_limit_cycle() {
         "L/100 km at 25/30/35 km/h: {fuel:?}"
     );
 }
+
+/// Times the pedals cross from throttle to brake or back during a lap, step by step (the 50 Hz
+/// recording would alias a chatter at the driver's 50 Hz Nyquist rate into a steady brake).
+fn pedal_crossings(v: &Vehicle, course: &Course, kph: f64, opts: &LapOptions) -> usize {
+    /// A pedal above this counts as pressed.
+    const PRESSED: f64 = 0.02;
+    let (mut last, mut crossings) = (0i8, 0usize);
+    let r = run_lap(v, course, kph, opts, &mut |_, s, _| {
+        let c = s.controls;
+        let pedal = if c.throttle > PRESSED {
+            1
+        } else if c.brake > PRESSED {
+            -1
+        } else {
+            0
+        };
+        if pedal != 0 {
+            if last != 0 && pedal != last {
+                crossings += 1;
+            }
+            last = pedal;
+        }
+    })
+    .unwrap();
+    assert!(r.completed, "{kph} km/h: {r:?}");
+    crossings
+}
+
+/// Regression: with an unfiltered derivative, the speed loop's D term had a gain of `Td / dt` =
+/// 38 Kp at the driver's 50 Hz Nyquist rate against an instantaneous brake, and on the Munson
+/// descents at 45-50 km/h the pedals alternated full throttle / brake every 10 ms (840 crossings
+/// a lap on the embedded set, 6,000 on the calibrated one; 1.1 L of a 5 L lap in the brakes).
+/// The filtered derivative (`drivers::pid`, N = 10) leaves a handful of deliberate crossings.
+#[test]
+fn the_speed_loop_does_not_chatter_between_throttle_and_brake_on_descents() {
+    const MAX_CROSSINGS: usize = 50;
+    let v = Vehicle::bradley().unwrap();
+    let munson = Course::builtin("munson").unwrap();
+    for kph in [45.0, 50.0] {
+        let n = pedal_crossings(&v, &munson, kph, &LapOptions::default());
+        assert!(n < MAX_CROSSINGS, "embedded set, {kph} km/h: {n} crossings");
+    }
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = std::fs::read_to_string(format!("{root}/calibration/bradley-m2a2.toml")).unwrap();
+    let cal = Vehicle::load("calibration/bradley-m2a2.toml", &text).unwrap();
+    let course = Course::load(format!("{root}/calibration/munson.toml")).unwrap();
+    let driver = tracksim::sim::driver_file::DriverFile::load(format!(
+        "{root}/calibration/pid-follower.toml"
+    ))
+    .unwrap();
+    let opts = LapOptions {
+        driver: std::sync::Arc::new(driver),
+        ..LapOptions::default()
+    };
+    let n = pedal_crossings(&cal, &course, 45.0, &opts);
+    assert!(n < MAX_CROSSINGS, "calibrated set, 45 km/h: {n} crossings");
+}

@@ -11,18 +11,17 @@ fn steady_straight_fuel_matches_the_dynamic_model_at_steady_speed() {
     let s = v.surface("secondary_road").unwrap();
     let p = steady_point(&v, 25.0 / 3.6, 0.0, f64::INFINITY, &s);
     assert!(p.feasible, "{p:?}");
-    let dynamic = run_maneuver(
-        &v,
-        25.0,
-        50.0,
-        "secondary_road",
-        &ManeuverOptions::default(),
-        &mut |_, _, _| {},
-    )
-    .unwrap();
+    // The maneuver's speed loop leaves a slow +-0.3 km/h swing (period ~5 s) that decays over a
+    // minute; its default 10 s straight window averages two periods of it and reads 2 % low.
+    // Settled for 40 s, the window averages eight periods of a smaller swing.
+    let opts = ManeuverOptions {
+        settle_s: 40.0,
+        ..ManeuverOptions::default()
+    };
+    let dynamic = run_maneuver(&v, 25.0, 50.0, "secondary_road", &opts, &mut |_, _, _| {}).unwrap();
     let rel = p.fuel_rate_lph / dynamic.fuel_rate_straight_lph - 1.0;
     assert!(
-        rel.abs() < 0.02,
+        rel.abs() < 0.01,
         "steady {} vs dynamic {} L/h",
         p.fuel_rate_lph,
         dynamic.fuel_rate_straight_lph

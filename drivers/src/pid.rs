@@ -1,9 +1,24 @@
 //! A PID controller with output limits and anti-windup, and the Pessen integral rule.
 //!
-//! Parallel form `u = Kp e + Ki int(e) + Kd de/dt`, trapezoidal integral, backward-difference
-//! derivative on the measurement (no derivative kick on set-point steps). Anti-windup by
+//! Parallel form `u = Kp e + Ki int(e) + Kd D`, trapezoidal integral, derivative on the
+//! measurement (no derivative kick on set-point steps) through the usual first-order filter,
+//!
+//! ```text
+//! Tf dD/dt + D = -dy/dt,   Tf = Td / N,   Td = Kd / Kp,
+//! ```
+//!
+//! discretised by backward Euler (`D_k = (Tf D_{k-1} - (y_k - y_{k-1})) / (Tf + dt)`), which
+//! limits the derivative's high-frequency gain to `Kd / Tf = N Kp` (Åström & Hägglund, *PID
+//! Controllers: Theory, Design and Tuning*, 2nd ed. 1995, section 3.3, N typically 8-20). An
+//! unfiltered backward difference has gain `Kd / dt` at the controller's Nyquist frequency: with
+//! a 100 Hz driver and an instantaneous brake that was `Td / dt` = 38 times Kp on the speed loop at 45 km/h,
+//! and the loop chattered between full throttle and brake at 50 Hz on descents. Anti-windup by
 //! conditional integration: the integral is frozen while the output is saturated in the
 //! direction the error pushes it.
+
+/// The derivative filter's `N = Td / Tf`: the high-frequency gain of the D term is `N Kp`. 10 is
+/// the middle of the textbook range 8-20 (Åström & Hägglund 1995, section 3.3).
+pub const DERIVATIVE_FILTER_N: f64 = 10.0;
 
 /// PID gains in parallel form.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,18 +123,30 @@ pub struct Pid {
     pub gains: PidGains,
     /// Output limits `(lo, hi)`.
     pub limits: (f64, f64),
+    /// Time constant `Tf = Kd / (N Kp)` of the derivative filter, s (0: no filter, for a
+    /// controller without a proportional term).
+    derivative_filter_s: f64,
     integral: f64,
+    derivative: f64,
     last_error: Option<f64>,
     last_measurement: Option<f64>,
 }
 
 impl Pid {
-    /// A controller with `gains` and output limits `lo <= u <= hi`.
+    /// A controller with `gains`, output limits `lo <= u <= hi` and the derivative filter
+    /// `N =` [`DERIVATIVE_FILTER_N`].
     pub fn new(gains: PidGains, lo: f64, hi: f64) -> Self {
+        let derivative_filter_s = if gains.kp > 0.0 && gains.kd > 0.0 {
+            gains.kd / (gains.kp * DERIVATIVE_FILTER_N)
+        } else {
+            0.0
+        };
         Self {
             gains,
             limits: (lo, hi),
+            derivative_filter_s,
             integral: 0.0,
+            derivative: 0.0,
             last_error: None,
             last_measurement: None,
         }
@@ -128,8 +155,14 @@ impl Pid {
     /// Clears the integral and the derivative memory.
     pub fn reset(&mut self) {
         self.integral = 0.0;
+        self.derivative = 0.0;
         self.last_error = None;
         self.last_measurement = None;
+    }
+
+    /// The filtered derivative of the measurement, negated (`D` of the module docs).
+    pub fn derivative(&self) -> f64 {
+        self.derivative
     }
 
     /// The integral state.
@@ -147,10 +180,13 @@ impl Pid {
     /// One update with set-point `target` and `measurement` over `dt` seconds.
     pub fn update(&mut self, target: f64, measurement: f64, dt: f64) -> f64 {
         let e = target - measurement;
-        let deriv = match self.last_measurement {
-            Some(m) if dt > 0.0 => -(measurement - m) / dt,
-            _ => 0.0,
-        };
+        if let Some(m) = self.last_measurement {
+            if dt > 0.0 {
+                let tf = self.derivative_filter_s;
+                self.derivative = (tf * self.derivative - (measurement - m)) / (tf + dt);
+            }
+        }
+        let deriv = self.derivative;
         let trial_integral = self.integral + 0.5 * (e + self.last_error.unwrap_or(e)) * dt;
         let g = self.gains;
         let unclamped = g.kp * e + g.ki * trial_integral + g.kd * deriv;
@@ -201,6 +237,68 @@ mod tests {
                 && (g.ki - 0.2).abs() < 1e-12
                 && (g.kd - 0.066).abs() < 1e-12
         );
+    }
+
+    /// Gains with `Td = 0.4 s`, so `Tf = Td / N = 0.04 s`.
+    const D_GAINS: PidGains = PidGains {
+        kp: 2.0,
+        ki: 0.0,
+        kd: 0.8,
+    };
+
+    #[test]
+    fn filtered_derivative_follows_a_ramp_exactly() {
+        // y = r t: backward Euler's fixed point of `Tf D' + D = -r` is D = -r, reached with the
+        // filter's pole (Tf / (Tf + dt))^k.
+        let (r, dt) = (3.0, 0.01);
+        let mut pid = Pid::new(D_GAINS, -1e9, 1e9);
+        let tf = D_GAINS.kd / (D_GAINS.kp * DERIVATIVE_FILTER_N);
+        for k in 0..200 {
+            pid.update(0.0, r * k as f64 * dt, dt);
+        }
+        assert!((pid.derivative() + r).abs() < 1e-9, "{}", pid.derivative());
+        // after the first difference the filter has reached dt / (Tf + dt) of the slope
+        let mut first = Pid::new(D_GAINS, -1e9, 1e9);
+        first.update(0.0, 0.0, dt);
+        first.update(0.0, r * dt, dt);
+        assert!((first.derivative() + r * dt / (tf + dt)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn derivative_gain_at_the_nyquist_frequency_is_bounded_by_the_filter() {
+        // y alternating +a, -a: the unfiltered difference gives |D| = 2a/dt; the filter's
+        // alternating fixed point is |D| = 2a / (2 Tf + dt).
+        let (a, dt) = (0.01, 0.01);
+        let tf = D_GAINS.kd / (D_GAINS.kp * DERIVATIVE_FILTER_N);
+        let mut pid = Pid::new(D_GAINS, -1e9, 1e9);
+        let mut last = 0.0;
+        for k in 0..400 {
+            let y = if k % 2 == 0 { a } else { -a };
+            pid.update(0.0, y, dt);
+            last = pid.derivative();
+        }
+        let expected = 2.0 * a / (2.0 * tf + dt);
+        assert!(
+            (last.abs() - expected).abs() < 1e-12,
+            "{last} vs {expected}"
+        );
+        assert!(
+            last.abs() < 0.2 * 2.0 * a / dt,
+            "the filter removes most of the chatter gain"
+        );
+    }
+
+    #[test]
+    fn no_proportional_gain_means_an_unfiltered_derivative() {
+        let g = PidGains {
+            kp: 0.0,
+            ki: 0.0,
+            kd: 1.0,
+        };
+        let mut pid = Pid::new(g, -1e9, 1e9);
+        pid.update(0.0, 0.0, 0.01);
+        pid.update(0.0, 0.02, 0.01);
+        assert!((pid.derivative() + 2.0).abs() < 1e-12);
     }
 
     #[test]

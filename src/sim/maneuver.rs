@@ -45,9 +45,11 @@ impl Default for ManeuverOptions {
     /// seconds, a driver's pace); a 2 s radius trim; a 2 ms step.
     ///
     /// Step size, by the convergence study in `tests/sim_step_size.rs` (25 km/h, 50 m, the same
-    /// speed-loop gains at every step): between 4, 2 and 1 ms the turning fuel rate changes by
-    /// 0.07 % and 0.04 %, the straight fuel rate by 0.2 % and 0.04 %, the radius by 2.5 cm and
-    /// 0.4 cm, and the energy audit closes to 3.3e-4, 1.6e-4 and 7.8e-5; at 8 ms the speed loop
+    /// speed-loop gains at every step, 40 s settling): between 4, 2 and 1 ms the turning fuel
+    /// rate changes by 0.07 % and 0.14 % (the phase of the speed loop's residual 4.7 s swing in
+    /// the hold window, not integration error), the straight fuel rate by 0.03 % and 0.01 %, the
+    /// radius by 4.3 cm and 2.1 cm; with the unfiltered speed-loop derivative of earlier
+    /// versions the energy audit closed to 3.3e-4, 1.6e-4 and 7.8e-5; at 8 ms the speed loop
     /// no longer settles (the explicit integrator and the 50 ms stroke
     /// servos run out of margin). 2 ms keeps a factor of 2-4 to that limit.
     ///
