@@ -127,10 +127,10 @@ fn bad_speeds_and_folders_are_named() {
 }
 
 #[test]
-fn the_calibrated_set_with_its_own_driver_file_keeps_40_kph_near_the_quasi_lap() {
-    // With the embedded driver file (gains measured on the estimates) the calibrated vehicle's
-    // speed loop limit-cycled at 40 km/h, throttle against brake: +14.8 % fuel over the quasi
-    // lap. The calibrated driver file (relay tests on the calibrated vehicle) removes it.
+fn the_calibrated_set_keeps_every_dynamic_lap_within_10_pct_of_the_quasi_lap() {
+    // The criterion, on the set calibrated against Table 1 with its own driver file.
+    // Before the speed loop's derivative was filtered, 45 km/h was +12.3 % (throttle/brake
+    // chatter on the descents); with the embedded driver file 40 km/h was +14.8 %.
     let v = json(&[
         "--vehicle",
         "calibration/bradley-m2a2.toml",
@@ -139,15 +139,20 @@ fn the_calibrated_set_with_its_own_driver_file_keeps_40_kph_near_the_quasi_lap()
         "calibration/munson.toml",
         "--driver",
         "calibration/pid-follower.toml",
-        "--speeds",
-        "40",
         "--json",
     ]);
-    let row = &v["rows"][0];
-    let dynamic = row["dynamic"]["fuel_l_per_100km"].as_f64().unwrap();
-    let quasi = row["quasi_steer"]["fuel_l_per_100km"].as_f64().unwrap();
-    let diff = dynamic / quasi - 1.0;
-    assert!(diff.abs() < 0.10, "dynamic {dynamic} vs quasi {quasi}");
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 8);
+    for row in rows {
+        let dynamic = row["dynamic"]["fuel_l_per_100km"].as_f64().unwrap();
+        let quasi = row["quasi_steer"]["fuel_l_per_100km"].as_f64().unwrap();
+        let diff = dynamic / quasi - 1.0;
+        assert!(
+            diff.abs() < 0.10,
+            "{} km/h: dynamic {dynamic} vs quasi {quasi}",
+            row["target_kph"]
+        );
+    }
     let out = tracksim(&[
         "compare",
         "--speeds",

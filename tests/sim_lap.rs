@@ -98,38 +98,21 @@ fn no_fuel_bump_at_30_kph_from_a_speed_loop_limit_cycle() {
     );
 }
 
-/// Times the pedals cross from throttle to brake or back during a lap, step by step (the 50 Hz
-/// recording would alias a chatter at the driver's 50 Hz Nyquist rate into a steady brake).
+/// Throttle/brake crossings over the measured lap (`LapReport::pedal_crossings`, counted at
+/// every driver update: the 50 Hz recording would alias a chatter at the driver's 50 Hz Nyquist
+/// rate into a steady brake).
 fn pedal_crossings(v: &Vehicle, course: &Course, kph: f64, opts: &LapOptions) -> usize {
-    /// A pedal above this counts as pressed.
-    const PRESSED: f64 = 0.02;
-    let (mut last, mut crossings) = (0i8, 0usize);
-    let r = run_lap(v, course, kph, opts, &mut |_, s, _| {
-        let c = s.controls;
-        let pedal = if c.throttle > PRESSED {
-            1
-        } else if c.brake > PRESSED {
-            -1
-        } else {
-            0
-        };
-        if pedal != 0 {
-            if last != 0 && pedal != last {
-                crossings += 1;
-            }
-            last = pedal;
-        }
-    })
-    .unwrap();
+    let r = run_lap(v, course, kph, opts, &mut |_, _, _| {}).unwrap();
     assert!(r.completed, "{kph} km/h: {r:?}");
-    crossings
+    r.pedal_crossings
 }
 
 /// Regression: with an unfiltered derivative, the speed loop's D term had a gain of `Td / dt` =
 /// 38 Kp at the driver's 50 Hz Nyquist rate against an instantaneous brake, and on the Munson
-/// descents at 45-50 km/h the pedals alternated full throttle / brake every 10 ms (840 crossings
-/// a lap on the embedded set, 6,000 on the calibrated one; 1.1 L of a 5 L lap in the brakes).
-/// The filtered derivative (`drivers::pid`, N = 10) leaves a handful of deliberate crossings.
+/// descents at 45-50 km/h the pedals alternated full throttle / brake every 10 ms (840 and 6,000
+/// crossings over a 45 km/h run, run-in included, on the embedded and the calibrated set; 210 in
+/// the embedded set's measured 50 km/h lap; 1.1 L of a 5 L calibrated lap in the brakes). The
+/// filtered derivative (`drivers::pid`, N = 10) leaves a handful of deliberate crossings.
 #[test]
 fn the_speed_loop_does_not_chatter_between_throttle_and_brake_on_descents() {
     const MAX_CROSSINGS: usize = 50;

@@ -146,8 +146,8 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
         written: written.clone(),
     };
     // The speed-loop gains depend on the resistances and the accessory load the fit changed:
-    // the relay tests are rerun on the calibrated vehicle (the embedded driver file's gains,
-    // measured on the estimates, limit-cycle on it at 40 km/h).
+    // the relay tests are rerun on the calibrated vehicle, which then gets the gains measured
+    // on it rather than on the estimates.
     let dname = "pid-follower.toml";
     let dpath = args.out.join(dname);
     let speeds = parse_speeds(TABLE1_SPEEDS).expect("the Table 1 speeds parse");

@@ -93,6 +93,8 @@ pub struct Dynamic {
     pub cross_track_max_m: f64,
     /// RMS cross-track error, m.
     pub cross_track_rms_m: f64,
+    /// Throttle/brake crossings over the lap (a few are driving, hundreds a chattering loop).
+    pub pedal_crossings: usize,
     /// Whether the lap was completed.
     pub completed: bool,
     /// Lap time, s.
@@ -342,6 +344,7 @@ pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
                 fuel_l_per_100km: r.fuel_l_per_100km,
                 cross_track_max_m: r.cross_track_max_m,
                 cross_track_rms_m: r.cross_track_rms_m,
+                pedal_crossings: r.pedal_crossings,
                 completed: r.completed,
                 lap_time_s: r.lap_time_s,
                 fuel_l: r.fuel_l,

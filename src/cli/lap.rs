@@ -113,8 +113,8 @@ fn print_table(r: &LapReport) {
         r.fuel_l, r.fuel_l_per_100km
     );
     println!(
-        "  cross-track RMS {:.3} m, max {:.3} m",
-        r.cross_track_rms_m, r.cross_track_max_m
+        "  cross-track RMS {:.3} m, max {:.3} m; {} throttle/brake crossings",
+        r.cross_track_rms_m, r.cross_track_max_m, r.pedal_crossings
     );
     println!(
         "  simulated {:.1} s in {:.3} s wall ({:.0}x real time); energy audit closure {:.1e}",

@@ -9,6 +9,7 @@ use super::audit::EnergyAudit;
 use super::driver_file::DriverFile;
 use super::maneuver::{driver_steps, ManeuverError, StepHook};
 use super::pace::RealtimePacer;
+use super::pedals::PedalCrossings;
 use super::plant::Ground;
 use super::run::Simulation;
 use super::state::idx;
@@ -159,6 +160,9 @@ pub struct LapReport {
     pub cross_track_rms_m: f64,
     /// Largest cross-track error over the measured distance, m.
     pub cross_track_max_m: f64,
+    /// Crossings between throttle and brake over the measured distance (`sim::pedals`): a few
+    /// per lap are driving; hundreds are a chattering speed loop.
+    pub pedal_crossings: usize,
     /// Simulated time of the whole run including the run-in, s.
     pub sim_time_s: f64,
     /// Wall-clock time, s (filled in by the caller).
@@ -214,6 +218,7 @@ pub fn run_lap(
     let mut progress = 0.0;
     let mut measuring: Option<(f64, [f64; super::state::N_STATES], f64)> = None;
     let (mut ct_sq, mut ct_max, mut ct_n) = (0.0, 0.0_f64, 0usize);
+    let mut pedals = PedalCrossings::default();
     // A generous time limit: the measured distance at a quarter of the target speed.
     let timeout = (measure_from + measure_len) / (0.25 * v_set) + 120.0;
     let mut k = 0usize;
@@ -265,6 +270,9 @@ pub fn run_lap(
         };
         let obs = sim.observation(Some(course as &dyn PathPreview));
         controls = driver.act(&obs, driver_every as f64 * opts.dt_s);
+        if measuring.is_some() {
+            pedals.update(controls.clamped());
+        }
         tel = driver.telemetry();
         let sig = sim.step(controls, ground)?;
         hook(&sim, &sig, &tel);
@@ -294,6 +302,7 @@ pub fn run_lap(
         fuel_l_per_100km: fuel_l / (dist / 1e5),
         cross_track_rms_m: (ct_sq / ct_n.max(1) as f64).sqrt(),
         cross_track_max_m: ct_max,
+        pedal_crossings: pedals.count,
         sim_time_s: sim.state.t,
         wall_time_s: f64::NAN,
         audit,

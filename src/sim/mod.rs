@@ -8,6 +8,7 @@ pub mod integrator;
 pub mod lap;
 pub mod maneuver;
 pub mod pace;
+pub mod pedals;
 pub mod performance;
 pub mod plant;
 pub mod run;
