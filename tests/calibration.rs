@@ -69,3 +69,30 @@ fn the_calibrated_driver_file_holds_the_relay_tests_of_the_calibrated_vehicle() 
         );
     }
 }
+
+#[test]
+fn the_embedded_vehicle_course_and_driver_are_the_committed_calibration() {
+    // `tracksim calibrate --in-place` wrote the fit into vehicles/ and courses/, and the driver
+    // file was retuned on the result (`tracksim tune`, same speeds and rule): the defaults a
+    // bare run uses are the calibration, not a copy that can drift from it.
+    assert_eq!(
+        tracksim::vehicle::BRADLEY_M2A2_TOML,
+        VEHICLE,
+        "vehicles/bradley-m2a2.toml differs from calibration/bradley-m2a2.toml"
+    );
+    assert_eq!(
+        include_str!("../courses/munson.toml"),
+        COURSE,
+        "courses/munson.toml differs from calibration/munson.toml"
+    );
+    // the driver files differ only in the tune command of their header (`--vehicle FILE`)
+    let body = |t: &'static str| -> Vec<&'static str> {
+        t.lines()
+            .filter(|l| !l.starts_with("#   tracksim"))
+            .collect()
+    };
+    assert_eq!(
+        body(tracksim::sim::driver_file::PID_FOLLOWER_TOML),
+        body(include_str!("../calibration/pid-follower.toml"))
+    );
+}

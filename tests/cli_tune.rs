@@ -81,11 +81,17 @@ fn tune_writes_a_driver_file_that_lap_reads_back_with_the_same_gains() {
     assert_eq!(sl["source"], "schedule");
     assert_eq!(sl["rule"], "pessen");
     let g = TuningRule::Pessen.gains_with_periods(ug.ku, ug.tu_slowest, ug.tu);
-    assert_eq!(sl["tu_slowest_s"].as_f64().unwrap(), ug.tu_slowest);
-    assert_eq!(sl["ku"].as_f64().unwrap(), ug.ku);
-    assert_eq!(sl["kp"].as_f64().unwrap(), g.kp);
-    assert_eq!(sl["ki"].as_f64().unwrap(), g.ki);
-    assert_eq!(sl["kd"].as_f64().unwrap(), g.kd);
+    // The lap interpolates the schedule at its target, which comes back from m/s a few ulp off
+    // 20 km/h: equal to 1e-12, not bit for bit.
+    let same = |key: &str, want: f64| {
+        let got = sl[key].as_f64().unwrap();
+        assert!((got / want - 1.0).abs() < 1e-12, "{key}: {got} vs {want}");
+    };
+    same("tu_slowest_s", ug.tu_slowest);
+    same("ku", ug.ku);
+    same("kp", g.kp);
+    same("ki", g.ki);
+    same("kd", g.kd);
     assert_eq!(r["completed"], true);
 
     // Between entries the schedule is interpolated; outside it the lap measures by relay.

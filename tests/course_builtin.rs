@@ -1,5 +1,6 @@
-//! The built-in courses: the Munson stand-in's contract (2430 m closed loop, 12 turns, radii
-//! that allow ~40 km/h at 0.3 g, gradients, clockwise), and each test course's defining geometry.
+//! The built-in courses: the Munson stand-in's contract (2430 m closed loop, 12 turns, design
+//! radii that allow ~40 km/h at 0.3 g and design gradients, both scaled by the file's
+//! `[calibration]` against Table 1, clockwise), and each test course's defining geometry.
 
 use drivers::path::{wrap_angle, PathPreview};
 use std::f64::consts::{PI, TAU};
@@ -10,13 +11,26 @@ use tracksim::units::G;
 /// Lateral acceleration of the reference lap, steering-course-driver.md 3.4: 0.30 g.
 const REFERENCE_LATERAL_ACCEL_G: f64 = 0.30;
 
+/// A value of the Munson file's `[calibration]` table (the scales `tracksim calibrate` fitted
+/// to Table 1's speed columns; the built-in course applies them to the design).
+fn munson_calibration(key: &str) -> f64 {
+    let text = std::fs::read_to_string("courses/munson.toml").expect("file");
+    let spec: toml::Value = toml::from_str(&text).expect("toml");
+    spec["calibration"][key].as_float().expect(key)
+}
+
 #[test]
 fn every_builtin_loads_with_a_provenance_text() {
     for name in Course::builtin_names() {
         let c = Course::builtin(name).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(c.name(), name);
         assert!(c.source().len() > 80, "{name} needs a source text");
-        assert!(c.spacing_m() <= 1.0 && c.spacing_m() > 0.99, "{name}");
+        // at most 1 m (to rounding: a 2430 m loop over 2430 spacings may come out 2e-16 over)
+        assert!(
+            c.spacing_m() <= 1.0 + 1e-12 && c.spacing_m() > 0.99,
+            "{name}: {}",
+            c.spacing_m()
+        );
         assert_eq!(c.curvature_per_m().len(), c.sample_count());
         assert_eq!(c.grade().len(), c.sample_count());
     }
@@ -67,9 +81,15 @@ fn munson_has_twelve_turns_none_slower_than_about_40_kph() {
     let c = Course::builtin("munson").expect("builds");
     let st = c.stats();
     assert_eq!(st.turn_count(), 12, "{:#?}", st.turns);
-    // Radii from 40 m: sqrt(0.3 g R) >= 39 km/h (brief: R ~ 40-45 m for ~40 km/h).
-    assert!((st.min_radius_m - 40.0).abs() < 1e-9, "{}", st.min_radius_m);
-    let v_kph = (REFERENCE_LATERAL_ACCEL_G * G * st.min_radius_m).sqrt() * 3.6;
+    // Design radii from 40 m: sqrt(0.3 g R) >= 39 km/h (brief: R ~ 40-45 m for ~40 km/h); the
+    // calibration scales every radius by radius_scale.
+    let scale = munson_calibration("radius_scale");
+    assert!(
+        (st.min_radius_m - 40.0 * scale).abs() < 1e-9,
+        "{} vs 40 m x {scale}",
+        st.min_radius_m
+    );
+    let v_kph = (REFERENCE_LATERAL_ACCEL_G * G * st.min_radius_m / scale).sqrt() * 3.6;
     assert!((38.5..41.5).contains(&v_kph), "{v_kph}");
     // Four switchbacks of 150-160 degrees, alternating hands in pairs.
     let big: Vec<f64> = st
@@ -95,18 +115,24 @@ fn munson_is_driven_clockwise_with_gradients_and_does_not_cross_itself() {
     assert_eq!(c.direction(), Direction::Cw);
     assert!((c.stats().total_turning_rad + TAU).abs() < 1e-9);
     let st = c.stats();
-    // The note's harmonics (+-1.7 %) plus the 4.71 % hill.
+    // The note's harmonics (+-1.7 %) plus the 4.71 % hill, and the elevation, all times the
+    // calibrated grade_scale.
+    let k = munson_calibration("grade_scale");
     assert!(
-        st.max_grade > 0.03 && st.max_grade < 0.07,
-        "{}",
+        st.max_grade > 0.03 * k && st.max_grade < 0.07 * k,
+        "{} (grade_scale {k})",
         st.max_grade
     );
     assert!(
-        st.min_grade < -0.03 && st.min_grade > -0.07,
-        "{}",
+        st.min_grade < -0.03 * k && st.min_grade > -0.07 * k,
+        "{} (grade_scale {k})",
         st.min_grade
     );
-    assert!(st.elevation_range_m > 5.0 && st.elevation_range_m < 20.0);
+    assert!(
+        st.elevation_range_m > 5.0 * k && st.elevation_range_m < 20.0 * k,
+        "{}",
+        st.elevation_range_m
+    );
     // Elevation and grade agree: integrating the grade returns the elevation change.
     let ds = c.spacing_m();
     let g = c.grade();
@@ -140,7 +166,13 @@ fn reversing_munson_flips_curvature_and_grade_at_the_same_place() {
         assert!((a.x_m - b.x_m).abs() < 1e-9 && (a.y_m - b.y_m).abs() < 1e-9);
         assert!((a.curvature_per_m + b.curvature_per_m).abs() < 1e-12);
         assert!((a.grade + b.grade).abs() < 1e-12);
-        assert!((wrap_angle(a.heading_rad - b.heading_rad) - PI).abs() < 1e-9);
+        assert!(
+            // opposite headings: the wrapped difference is +pi or -pi
+            (wrap_angle(a.heading_rad - b.heading_rad).abs() - PI).abs() < 1e-9,
+            "at {s} m: {} vs {}",
+            a.heading_rad,
+            b.heading_rad
+        );
     }
     let back = ccw.reversed();
     for (a, b) in back.curvature_per_m().iter().zip(cw.curvature_per_m()) {

@@ -73,11 +73,26 @@ impl Kind {
     }
 }
 
-/// The GPX text of one synthetic track: the built-in Munson stand-in (driven clockwise) sampled
+/// The Munson stand-in as designed: `courses/munson.toml` without its `[calibration]` table (the
+/// scales fitted to Table 1 tighten the turns to 25 m and steepen the hill to 20 %). The GPS
+/// tracks are made from, and checked against, the design: they test the importer on the
+/// note's geometry, which the smoothing bands below were measured on.
+fn design_munson() -> Course {
+    let text = std::fs::read_to_string("courses/munson.toml").expect("courses/munson.toml");
+    let mut spec: toml::Table = toml::from_str(&text).expect("courses/munson.toml parses");
+    assert!(
+        spec.remove("calibration").is_some(),
+        "courses/munson.toml has a [calibration] table"
+    );
+    let design = toml::to_string(&spec).expect("serialises");
+    Course::from_toml_str("courses/munson.toml (design)", &design).expect("the design loads")
+}
+
+/// The GPX text of one synthetic track: the designed Munson stand-in (driven clockwise) sampled
 /// as described by [`Kind::how`], projected to WGS-84 about (39.47 N, 76.13 W) by the inverse of
 /// the importer's ENU projection.
 fn gpx_text(kind: Kind) -> String {
-    let c = Course::builtin("munson").expect("builtin");
+    let c = design_munson();
     let len = c.length_m();
     let mut fixes: Vec<(f64, f64)> = Vec::new(); // (time s, station m)
     match kind {
@@ -130,7 +145,8 @@ fn gpx_text(kind: Kind) -> String {
     }
     let desc = format!(
         "Synthetic GPS track made by tracksim (tests/course_gps.rs, gpx_text), not a measurement: \
-         the built-in Munson stand-in (courses/munson.toml, driven clockwise) sampled as follows: {}; \
+         the Munson stand-in as designed (courses/munson.toml without its [calibration] scales, \
+         driven clockwise) sampled as follows: {}; \
          projected to WGS-84 latitude/longitude about {ORIGIN_LAT_DEG} N, {} E (near Aberdeen, \
          MD) through the inverse of the importer's ECEF-ENU projection; elevation = \
          {BASE_ELEVATION_M} m + course elevation.",
@@ -233,7 +249,7 @@ fn load(kind: Kind) -> Course {
 
 #[test]
 fn dense_track_imports_as_the_loop_it_was_made_from() {
-    let design = Course::builtin("munson").expect("builtin");
+    let design = design_munson();
     let c = load(Kind::Dense);
     assert!(
         matches!(c.closure(), Closure::Detected { .. }),
@@ -268,7 +284,7 @@ fn dense_track_imports_as_the_loop_it_was_made_from() {
 
 #[test]
 fn sparse_track_gives_the_designed_curvature() {
-    let design = Course::builtin("munson").expect("builtin");
+    let design = design_munson();
     let c = load(Kind::Sparse);
     assert!(c.is_closed());
     let f = fit(&c, &design);
@@ -315,7 +331,7 @@ fn raw_differenced(kind: Kind) -> Vec<(f64, f64, f64)> {
 
 #[test]
 fn noisy_track_raw_curvature_is_noise_but_smoothed_curvature_is_the_design() {
-    let design = Course::builtin("munson").expect("builtin");
+    let design = design_munson();
     let max_design_k = 1.0 / design.stats().min_radius_m;
     // Raw: differenced at 1 m, the curvature error dwarfs the largest designed curvature.
     let raw = raw_differenced(Kind::Noisy);

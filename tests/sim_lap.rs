@@ -76,19 +76,15 @@ fn no_fuel_bump_at_30_kph_from_a_speed_loop_limit_cycle() {
     let v = Vehicle::bradley().unwrap();
     let mut fuel = Vec::new();
     for kph in [25.0, 30.0, 35.0] {
-        let (mut braking, mut steps) = (0usize, 0usize);
-        let r = run_lap(&v, &c, kph, &LapOptions::default(), &mut |_, s, _| {
-            steps += 1;
-            braking += usize::from(s.controls.brake > 0.0);
-        })
-        .unwrap();
-        let share = braking as f64 / steps as f64;
-        // The driver brakes a little before turns and on descents (about 5 % of steps at 25 km/h);
-        // the limit cycle had the brake on 19 % of the measured lap at 30.
+        let r = run_lap(&v, &c, kph, &LapOptions::default(), &mut |_, _, _| {}).unwrap();
+        // The driver changes pedals before turns and at the hill (a handful a lap); the limit
+        // cycle swung between throttle and brake every few seconds all lap. (The share of steps
+        // braking is no measure on the calibrated course: its hill descends at up to 20 %, and
+        // holding 25 km/h there takes the brake on about a tenth of the lap.)
         assert!(
-            share < 0.10,
-            "{kph} km/h: brake on {:.1} % of steps",
-            100.0 * share
+            r.pedal_crossings < 30,
+            "{kph} km/h: {} throttle/brake crossings",
+            r.pedal_crossings
         );
         fuel.push(r.fuel_l_per_100km);
     }

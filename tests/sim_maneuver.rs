@@ -5,6 +5,8 @@ use drivers::TuningRule;
 use tracksim::sim::maneuver::{run_maneuver, ManeuverError, ManeuverOptions};
 use tracksim::vehicle::model::Vehicle;
 
+mod common;
+
 fn fly(
     speed: f64,
     radius: f64,
@@ -37,17 +39,30 @@ fn the_25_kph_50_m_maneuver_holds_radius_and_speed_and_its_energy_audit_closes()
 }
 
 #[test]
-fn pessen_gains_put_this_cvt_speed_loop_into_a_limit_cycle() {
-    // A finding, kept checked: see ManeuverOptions::default's docs.
+fn pessen_gains_limit_cycle_on_the_estimate_set_and_settle_on_the_calibrated_vehicle() {
+    // A finding, kept checked: see ManeuverOptions::default's docs. On the estimate set the
+    // Pessen gains put the speed loop into a slow limit cycle and the maneuver never settles;
+    // the calibrated vehicle (rolling resistance 4.46 % instead of 2.6 % + 0.03 %/(km/h), a
+    // 19 kW accessory load instead of 5 kW) is better damped by its own drag and settles.
     let opts = ManeuverOptions {
         tuning_rule: TuningRule::Pessen,
         timeout_s: 150.0,
         ..ManeuverOptions::default()
     };
-    match fly(25.0, 50.0, &opts) {
+    let estimates = common::estimate_vehicle();
+    match run_maneuver(
+        &estimates,
+        25.0,
+        50.0,
+        "secondary_road",
+        &opts,
+        &mut |_, _, _| {},
+    ) {
         Err(ManeuverError::Infeasible(msg)) => assert!(msg.contains("Accelerate"), "{msg}"),
         other => panic!("expected the speed loop not to settle, got {other:?}"),
     }
+    let r = fly(25.0, 50.0, &opts).expect("the calibrated vehicle settles with Pessen gains");
+    assert!((r.steady_speed_kph - 25.0).abs() < 0.5, "{r:?}");
 }
 
 #[test]

@@ -5,6 +5,8 @@ use tracksim::sim::maneuver::{run_maneuver, ManeuverOptions};
 use tracksim::sim::steady::steady_point;
 use tracksim::vehicle::model::Vehicle;
 
+mod common;
+
 #[test]
 fn steady_straight_fuel_matches_the_dynamic_model_at_steady_speed() {
     let v = Vehicle::bradley().unwrap();
@@ -80,7 +82,7 @@ fn steady_tight_turn_matches_the_dynamic_maneuver_at_25_kph_16_m() {
     let s = v.surface("secondary_road").unwrap();
     let p = steady_point(&v, 25.0 / 3.6, 0.0, 16.0, &s);
     assert!(p.feasible, "{p:?}");
-    let mut hold = Vec::new();
+    let mut run = Vec::new();
     let dynamic = run_maneuver(
         &v,
         25.0,
@@ -88,13 +90,24 @@ fn steady_tight_turn_matches_the_dynamic_maneuver_at_25_kph_16_m() {
         "secondary_road",
         &ManeuverOptions::default(),
         &mut |sim, sig, _| {
-            // the last 10 s of the 40 s hold (it starts at about t = 60 s)
-            if (100.0..110.0).contains(&sim.state.t) {
-                hold.push((sig.engine_radps, sig.stroke));
-            }
+            run.push((
+                sim.state.t,
+                sig.controls.steer,
+                sig.engine_radps,
+                sig.stroke,
+            ))
         },
     )
     .unwrap();
+    // the hold: the yoke within 3 % of its largest value; its last 10 s
+    let yoke_max = run.iter().map(|r| r.1.abs()).fold(0.0, f64::max);
+    let held: Vec<_> = run.iter().filter(|r| r.1.abs() > 0.97 * yoke_max).collect();
+    let end = held.last().expect("a hold").0;
+    let hold: Vec<(f64, [f64; 2])> = held
+        .iter()
+        .filter(|r| r.0 > end - 10.0)
+        .map(|r| (r.2, r.3))
+        .collect();
     assert!(!hold.is_empty());
     let n = hold.len() as f64;
     let rpm = hold.iter().map(|h| h.0).sum::<f64>() / n * 30.0 / std::f64::consts::PI;
@@ -159,7 +172,9 @@ fn steady_turn_strokes_give_the_merritt_belt_speeds() {
 #[test]
 fn figure_5_ratio_at_the_default_sweep_speed_is_about_twice() {
     use tracksim::sim::performance::{min_radius_m, DEFAULT_SWEEP_SPEED_KPH};
-    let v = Vehicle::bradley().unwrap();
+    // The regime analysis of DEFAULT_SWEEP_SPEED_KPH was made on the estimate set; the
+    // calibrated default's figures are in its docs too (checked below).
+    let v = common::estimate_vehicle();
     for (surface, lo, hi) in [("dry_paved", 1.8, 2.8), ("secondary_road", 1.7, 2.5)] {
         let s = v.surface(surface).unwrap();
         let speed = DEFAULT_SWEEP_SPEED_KPH / 3.6;
@@ -184,4 +199,17 @@ fn figure_5_ratio_at_the_default_sweep_speed_is_about_twice() {
             below.reason
         );
     }
+    // The calibrated default at the same speed: R_min is set by engine power there (its 19 kW
+    // accessory load and 4.46 % rolling resistance leave less for steering), and the ratio is
+    // still about twice on dry paved road.
+    let cal = Vehicle::bradley().unwrap();
+    let s = cal.surface("dry_paved").unwrap();
+    let speed = DEFAULT_SWEEP_SPEED_KPH / 3.6;
+    let straight = steady_point(&cal, speed, 0.0, f64::INFINITY, &s);
+    let r_min = min_radius_m(&cal, DEFAULT_SWEEP_SPEED_KPH, &s, 500.0).unwrap();
+    let ratio = steady_point(&cal, speed, 0.0, r_min, &s).fuel_rate_lph / straight.fuel_rate_lph;
+    assert!(
+        (1.8..2.8).contains(&ratio),
+        "calibrated: ratio {ratio} at R_min {r_min} m"
+    );
 }

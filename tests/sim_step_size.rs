@@ -25,9 +25,10 @@ fn the_maneuver_converges_with_the_step_size() {
     };
     let (r4, r2, r1) = (at(4e-3), at(2e-3), at(1e-3));
     for (a, b) in [(&r4, &r2), (&r2, &r1)] {
-        // The hold window sees the speed loop's residual oscillation (period ~4.7 s, +-0.3
-        // km/h), whose phase at the window's ends moves with the step: the turning fuel moves
-        // by 0.07 % and 0.14 % between 4, 2 and 1 ms, the settled straight by 0.03 % and 0.01 %.
+        // On the calibrated vehicle the turning fuel moves by 1e-4 % between 4, 2 and 1 ms and the
+        // straight by 2.5e-3 % and 1.1e-3 %. The bounds are those of the estimate set, whose
+        // speed loop keeps a residual swing (period ~4.7 s, +-0.3 km/h) in the hold window: 0.07 %
+        // and 0.14 % turning, 0.03 % and 0.01 % straight.
         assert!((a.fuel_rate_turn_lph / b.fuel_rate_turn_lph - 1.0).abs() < 2e-3);
         assert!((a.fuel_rate_straight_lph / b.fuel_rate_straight_lph - 1.0).abs() < 1e-3);
         assert!((a.achieved_radius_m - b.achieved_radius_m).abs() < 0.05);

@@ -55,7 +55,7 @@ pub struct CompareArgs {
     pub threads: Option<usize>,
     /// Driver file (TOML) for the dynamic laps: lateral and speed-planning parameters and the
     /// speed-loop gain schedule. Default: the embedded drivers/pid-follower.toml, tuned for the
-    /// embedded vehicle; a calibrated vehicle needs its own (`tracksim calibrate` writes one).
+    /// embedded vehicle; another vehicle should have its own (`tracksim tune --out FILE`).
     #[arg(long, value_name = "FILE")]
     pub driver: Option<PathBuf>,
     /// Print one JSON object instead of the table.
@@ -426,9 +426,10 @@ pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
     print_table(&rep);
     if vehicle.is_embedded() {
         println!(
-            "The vehicle is the embedded, uncalibrated estimate set; the set calibrated against \
-             Table 1 runs with\n  tracksim --vehicle calibration/bradley-m2a2.toml compare \
-             --course calibration/munson.toml --driver calibration/pid-follower.toml"
+            "The embedded vehicle and Munson course carry five values calibrated against the \
+             paper's Table 1 (calibration/fit-report.md: speeds and W/O-steer fuel fitted, the \
+             with-steer fuel and the steering delta predicted); each keeps the estimate it \
+             replaced as its `prior:`."
         );
     }
     Ok(())

@@ -288,13 +288,12 @@ mod tests {
     #[test]
     fn the_integral_time_comes_from_the_slowest_period_and_old_files_fall_back_to_tu() {
         let d = DriverFile::embedded();
-        let p = d.schedule[d.schedule.len() - 1];
-        let ts = p.tu_slowest.expect("tune writes tu_slowest");
-        assert!(
-            ts > p.tu,
-            "50 km/h: the relay tests disagree there ({ts} vs {})",
-            p.tu
-        );
+        // a target where the relay tests on different grades found different periods
+        let p = *d
+            .schedule
+            .iter()
+            .find(|p| p.tu_slowest.expect("tune writes tu_slowest") > p.tu)
+            .expect("some target's relay tests disagree on the period");
         let ug = d.ultimate_gain_at(p.speed_kph).unwrap();
         let g = d.speed_gains(ug);
         let one = d.rule.gains(p.ku, p.tu);
@@ -316,6 +315,23 @@ mod tests {
         PID_FOLLOWER_TOML.replacen(from, to, 1)
     }
 
+    /// The embedded file with the first schedule point's `tu_slowest` set to `value`.
+    fn first_tu_slowest_set_to(value: &str) -> String {
+        let mut done = false;
+        PID_FOLLOWER_TOML
+            .lines()
+            .map(|l| {
+                if !done && l.starts_with("tu_slowest = ") {
+                    done = true;
+                    format!("tu_slowest = {value}")
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+
     #[test]
     fn bad_driver_files_name_the_file_and_key() {
         let cases = [
@@ -334,7 +350,7 @@ mod tests {
             ),
             // the slowest period cannot be shorter than the least-Ku test's own
             (
-                with("tu_slowest = 1.", "tu_slowest = 0."),
+                first_tu_slowest_set_to("0.01"),
                 "speed_loop.schedule[0].tu_slowest",
             ),
         ];

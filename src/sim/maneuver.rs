@@ -46,9 +46,10 @@ impl Default for ManeuverOptions {
     ///
     /// Step size, by the convergence study in `tests/sim_step_size.rs` (25 km/h, 50 m, the same
     /// speed-loop gains at every step, 40 s settling): between 4, 2 and 1 ms the turning fuel
-    /// rate changes by 0.07 % and 0.14 % (the phase of the speed loop's residual 4.7 s swing in
-    /// the hold window, not integration error), the straight fuel rate by 0.03 % and 0.01 %, the
-    /// radius by 4.3 cm and 2.1 cm; with the unfiltered speed-loop derivative of earlier
+    /// rate changes by 1e-4 % on the calibrated vehicle and the straight fuel rate by 2.5e-3 %
+    /// and 1.1e-3 %, the radius by under a millimetre. On the estimate set, whose speed loop keeps
+    /// a residual 4.7 s swing in the hold window, they were 0.07 % and 0.14 % turning, 0.03 % and
+    /// 0.01 % straight, 4.3 cm and 2.1 cm; with the unfiltered speed-loop derivative of earlier
     /// versions the energy audit closed to 3.3e-4, 1.6e-4 and 7.8e-5; at 8 ms the speed loop
     /// no longer settles (the explicit integrator and the 50 ms stroke
     /// servos run out of margin). 2 ms keeps a factor of 2-4 to that limit.
@@ -60,7 +61,8 @@ impl Default for ManeuverOptions {
     /// lag), while the CVT makes the speed response non-minimum-phase (more throttle first
     /// raises the scheduled engine speed, and revving the engine up takes kinetic energy from the
     /// hull) and nearly integrating, so rules made for self-regulating plants give far too much
-    /// integral action. `tests/sim_maneuver.rs` keeps that finding checked.
+    /// integral action. `tests/sim_maneuver.rs` keeps that finding checked. It was made on the
+    /// estimate set; the calibrated vehicle, with more drag, settles with Pessen gains too.
     fn default() -> Self {
         Self {
             dt_s: 2e-3,

@@ -240,8 +240,9 @@ pub fn performance(
 /// Default speed of the radius sweep, km/h (the paper's figure 5 does not state its speed).
 ///
 /// Measured with `tracksim performance --sweep-speed-kph V` (steady solver, paper-form eq. 8;
-/// the consistent form gives the same picture within 0.3x), minimum radius and fuel rate there
-/// over straight ahead, dry paved / secondary road:
+/// the consistent form gives the same picture within 0.3x) on the estimate set (the vehicle
+/// before its calibration against Table 1; `tests/common::estimate_vehicle`), minimum radius
+/// and fuel rate there over straight ahead, dry paved / secondary road:
 ///
 /// | km/h | R_min dry (m) | ratio dry | ratio secondary | what sets R_min |
 /// |---|---|---|---|---|
@@ -263,6 +264,12 @@ pub fn performance(
 /// 45 km/h. 40 km/h is the default: the lowest speed of that regime at which the ratio is about
 /// twice on both surfaces. This is a choice of operating point, not a validation: the ratio moves
 /// steeply with speed and the paper's speed is unknown.
+///
+/// On the calibrated default (19 kW accessory load, rolling resistance 4.46 %) the straight-ahead
+/// rate is higher and the steering margin smaller: dry paved, R_min 4.6 / 4.8 / 6.4 / 8.7 / 12.0
+/// / 15.7 / 20.1 / 25.2 m with ratios 3.75 / 4.28 / 3.77 / 3.58 / 2.97 / 2.58 / 2.24 / 1.95 at
+/// 10-45 km/h, engine power setting R_min up to 45 km/h and adhesion from 50. 40 km/h still gives
+/// about twice (2.24x).
 pub const DEFAULT_SWEEP_SPEED_KPH: f64 = 40.0;
 
 /// Largest radius of the sweep, m (beyond it the turn costs next to nothing).
