@@ -105,6 +105,8 @@ fn synthetic_run_writes_a_readable_rrd() {
     // Every scalar costs bytes: a file far smaller than one byte per sample lost data.
     assert!(bytes.len() as u64 > rows * 40, "{} bytes", bytes.len());
     assert_eq!(&bytes[..4], b"RRF2", "Rerun stream header");
+    // fourcc, version, then the encoding options: compression off (0; LZ4 is 1), protobuf
+    assert_eq!(bytes[8], 0, "written uncompressed (record::rerun::sink)");
 
     match rerun_cli() {
         Some(cli) => {

@@ -19,6 +19,7 @@ mod blueprint;
 pub mod entities;
 mod geometry;
 mod plots;
+mod sink;
 mod writer;
 
 use std::net::{SocketAddr, TcpStream, ToSocketAddrs};
@@ -120,7 +121,7 @@ impl Target {
             Self::File(path) => RecordError::Write {
                 path: path.clone(),
                 message: format!(
-                    "{message} (the SDK's file writer stops at its first failed write, e.g. \
+                    "{message} (the file writer stops at its first failed write, e.g. \
                      a full disk; what was written before stays readable)"
                 ),
             },
@@ -156,6 +157,8 @@ pub struct RerunRecorder {
     error: Option<RecordError>,
     summary: RecordSummary,
     last_distance_m: f64,
+    /// The file sink's writer-thread error slot (file targets only).
+    file_error: Option<sink::ErrorSlot>,
 }
 
 impl RerunRecorder {
@@ -172,13 +175,18 @@ impl RerunRecorder {
             // A failure here (permissions) shows up as the create error below.
             let _ = std::fs::remove_file(&path);
         }
+        let create_err = |message: String| RecordError::Create {
+            path: path.clone(),
+            message,
+        };
+        let (sink, file_error) = sink::UncompressedFileSink::create(&path).map_err(create_err)?;
         let rec = RecordingStreamBuilder::new(APP_ID)
-            .save(&path)
-            .map_err(|e| RecordError::Create {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-        Ok(Self::new(rec, Target::File(path), options))
+            .buffered()
+            .map_err(|e| create_err(e.to_string()))?;
+        rec.set_sink(Box::new(sink));
+        let mut r = Self::new(rec, Target::File(path), options);
+        r.file_error = Some(file_error);
+        Ok(r)
     }
 
     /// Streams to a running viewer at `url` (e.g. [`DEFAULT_VIEWER_URL`]) over gRPC.
@@ -252,6 +260,7 @@ impl RerunRecorder {
             error: None,
             summary,
             last_distance_m: 0.0,
+            file_error: None,
         }
     }
 
@@ -322,6 +331,14 @@ impl RerunRecorder {
         drop(rec);
         if let Err(e) = flushed {
             first_error.get_or_insert(self.target.write_error(e.to_string()));
+        }
+        // The footer is written when the file sink is dropped (by `disconnect` above).
+        let late = self
+            .file_error
+            .as_ref()
+            .and_then(|slot| slot.lock().ok().and_then(|e| e.clone()));
+        if let Some(message) = late {
+            first_error.get_or_insert(self.target.write_error(message));
         }
         if let Some(e) = first_error {
             return Err(e);
