@@ -61,9 +61,9 @@ fn group_tab(group: &str, plots: &[&Plot]) -> ContainerLike {
     }
 }
 
-/// The layout for a run with this signal set and its `plots` (`plots::plots`), opening on the `open_on` timeline. A file opens
-/// paused (a finished run is for reading; a playing cursor would drag the plots along); a live
-/// stream follows the newest data.
+/// The layout for a run with this signal set and its `plots` (`plots::plots`), opening on the
+/// `open_on` timeline. A file opens paused (a finished run is for reading; a playing cursor
+/// would drag the plots along); a live stream follows the newest data.
 pub(crate) fn blueprint(set: &SignalSet, plots: &[Plot], open_on: OpenOn, live: bool) -> Blueprint {
     let tabs = set.groups().into_iter().map(|g| {
         let in_group: Vec<&Plot> = plots.iter().filter(|p| p.group == g).collect();

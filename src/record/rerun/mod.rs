@@ -6,9 +6,10 @@
 //! channel, so steady-state recording allocates nothing on the simulation thread. When the
 //! writer falls behind, the bounded channel makes the simulation wait (memory stays bounded).
 //!
-//! The writer thread first writes the static parts: series names and colours, course geometry,
-//! hull shapes and the blueprint (`blueprint.rs`), which travels in the same stream and so
-//! lands in the file; `begin` only copies what they need and starts the thread.
+//! The writer thread first writes the static parts: course geometry, hull shapes, trail and
+//! look-ahead styles and the blueprint (`blueprint.rs`, which carries the plots' series names
+//! and colours), which travels in the same stream and so lands in the file; `begin` only
+//! copies what they need and starts the thread.
 //!
 //! Not bit-reproducible: Rerun stamps recording, chunk and row ids with random and wall-clock
 //! parts, so two `.rrd` files of the same run differ in bytes while holding the same data. Use

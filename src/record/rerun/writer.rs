@@ -17,11 +17,10 @@ use ::rerun::components::Scalar;
 use ::rerun::external::arrow::array::{Float64Array, ListArray};
 use ::rerun::external::arrow::buffer::OffsetBuffer;
 use ::rerun::external::arrow::datatypes::{DataType, Field};
-use ::rerun::{Component, ComponentDescriptor, ComponentIdentifier, SerializedComponentColumn};
-
 use ::rerun::{
-    LineStrip2D, LineStrip3D, LineStrips2D, LineStrips3D, Points2D, Points3D, RecordingStream,
-    Scalars, TextLog, TimeColumn, Transform3D,
+    Component, ComponentDescriptor, ComponentIdentifier, LineStrip2D, LineStrip3D, LineStrips2D,
+    LineStrips3D, Points2D, Points3D, RecordingStream, Scalars, SerializedComponentColumn, TextLog,
+    TimeColumn, Transform3D,
 };
 use crossbeam::channel::{Receiver, Sender};
 
@@ -117,7 +116,8 @@ pub(super) struct Statics {
     pub live: bool,
 }
 
-/// Writes the recording name, series styles, scene and blueprint.
+/// Writes the recording name, the scene, the trail and look-ahead styles and the blueprint
+/// (which carries the plots' series names and colours).
 fn write_statics(rec: &RecordingStream, cfg: &WriterConfig) -> Result<(), RecordError> {
     let s = &cfg.statics;
     rec.send_recording_name(s.run_name.as_str())
