@@ -4,10 +4,10 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use drivers::Controls;
-use tracksim::sim::plant::Ground;
 use tracksim::sim::run::Simulation;
+use tracksim::vehicle::hull::resistance::Grade;
+use tracksim::vehicle::hull::Ground;
 use tracksim::vehicle::model::Vehicle;
-use tracksim::vehicle::resistance::Grade;
 
 fn bench(c: &mut Criterion) {
     let v = Vehicle::bradley().unwrap();

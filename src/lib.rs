@@ -8,21 +8,25 @@
 //!
 //! | module | what it holds |
 //! |---|---|
-//! | [`vehicle`] | the plant: engine, transmission (gear network + HMPT500-3 + controller), drivetrain, hull, Merritt steering, the vehicle spec |
+//! | [`vehicle`] | the plant, in the order power flows: engine -> transmission (gear network, HMPT500-3, controller) -> drivetrain -> hull (planar body, resistances, Merritt steering); the vehicle spec |
 //! | [`course`] | centreline import (CSV, GPX, segment TOML), 1 m resampling, curvature, grade, projection |
-//! | [`sim`] | simulation state, the Adams-Bashforth integrator, one step, lap and maneuver runners |
+//! | [`sim`] | simulation state, the Adams-Bashforth integrator, one plant evaluation, the runners (relay test, maneuver, lap) and the driver file they read |
+//! | [`analysis`] | tools on top of the model and runners: steady operating points, performance sweeps, speed-loop tuning, fuel breakdown |
 //! | [`quasi`] | the source paper's quasi-dynamic method and its tables |
+//! | [`calib`] | `tracksim calibrate`: the fit of the unknown course and vehicle parameters against Table 1 |
+//! | [`record`] | recorders: the Rerun writer thread, CSV, null; the signal list |
+//! | [`plot`] | PNG line charts for `performance --plots` and `compare --plots` |
+//! | [`cli`] | clap commands, table and JSON output |
 //! | [`files`] | writing result files whole (beside, then renamed) |
 //! | [`parallel`] | deterministic parallel map over indices (crossbeam scoped threads) |
-//! | [`record`] | recorders: the Rerun writer thread, CSV, null; the signal list |
-//! | [`calib`] | `tracksim calibrate`: the fit of the unknown course and vehicle parameters against Table 1 |
-//! | [`cli`] | clap commands, table and JSON output |
 //! | [`validate`] | spec validation helpers and the error that names file, key and allowed range |
+//! | [`units`] | unit conversions and physical constants |
 //!
 //! Units are SI inside (m, s, kg, rad, N, W); names carry a unit suffix where a value is not SI
 //! (`speed_kph`, `grade_pct`). Conversions live in [`units`].
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod calib;
 pub mod cli;
 pub mod course;

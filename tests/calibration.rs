@@ -53,13 +53,14 @@ fn the_calibrated_driver_file_holds_the_relay_tests_of_the_calibrated_vehicle() 
     // `tracksim calibrate` reruns the relay tests on the calibrated vehicle; the committed file
     // must still be what they measure (a model change that moves them is noticed here).
     let text = include_str!("../calibration/pid-follower.toml");
-    let d = tracksim::sim::driver_file::DriverFile::parse("calibration/pid-follower.toml", text)
-        .unwrap();
+    let d =
+        tracksim::sim::files::driver_file::DriverFile::parse("calibration/pid-follower.toml", text)
+            .unwrap();
     let v = Vehicle::load("calibration/bradley-m2a2.toml", VEHICLE).unwrap();
     let speeds: Vec<f64> = d.schedule.iter().map(|p| p.speed_kph).collect();
     assert_eq!(speeds, [15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0]);
     let dt = tracksim::sim::lap::LapOptions::default().dt_s;
-    let measured = tracksim::sim::tune::tune_schedule(&v, &speeds, dt, 2).unwrap();
+    let measured = tracksim::analysis::tune::tune_schedule(&v, &speeds, dt, 2).unwrap();
     for (m, f) in measured.iter().zip(&d.schedule) {
         assert_eq!(
             (m.ku, m.tu, m.bias_throttle),
@@ -92,7 +93,7 @@ fn the_embedded_vehicle_course_and_driver_are_the_committed_calibration() {
             .collect()
     };
     assert_eq!(
-        body(tracksim::sim::driver_file::PID_FOLLOWER_TOML),
+        body(tracksim::sim::files::driver_file::PID_FOLLOWER_TOML),
         body(include_str!("../calibration/pid-follower.toml"))
     );
 }

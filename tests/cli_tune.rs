@@ -2,11 +2,11 @@
 //! gains; bad driver files give errors naming the file and key.
 
 use drivers::TuningRule;
-use tracksim::sim::driver_file::DriverFile;
-use tracksim::sim::plant::Ground;
-use tracksim::sim::tune::{relay_speed_loop, robust_speed_loop_gains};
+use tracksim::sim::files::driver_file::DriverFile;
+use tracksim::sim::relay::{relay_speed_loop, robust_speed_loop_gains};
+use tracksim::vehicle::hull::resistance::Grade;
+use tracksim::vehicle::hull::Ground;
 use tracksim::vehicle::model::Vehicle;
-use tracksim::vehicle::resistance::Grade;
 
 mod common;
 use common::tracksim;
@@ -105,7 +105,7 @@ fn tune_writes_a_driver_file_that_lap_reads_back_with_the_same_gains() {
 #[test]
 fn bad_driver_files_give_errors_naming_file_and_key() {
     let dir = tempfile::tempdir().unwrap();
-    let good = tracksim::sim::driver_file::PID_FOLLOWER_TOML;
+    let good = tracksim::sim::files::driver_file::PID_FOLLOWER_TOML;
     let cases = [
         (
             good.replacen("decel_max_mps2 = ", "decel_max_mps2 = -", 1),

@@ -3,17 +3,17 @@
 //! lap calculation's limits and bookkeeping.
 
 use drivers::{Controls, Pid, PidGains};
+use tracksim::analysis::steady::{steady_point, steady_point_scan, QUASI_THROTTLE_SCAN};
 use tracksim::course::Course;
 use tracksim::quasi::axis::Axis;
 use tracksim::quasi::{
     quasi_table, Limit, QuasiModel, Recovery, Start, SteadyTables, TableAxes, TableResolution,
 };
-use tracksim::sim::plant::Ground;
 use tracksim::sim::run::Simulation;
-use tracksim::sim::steady::{steady_point, steady_point_scan, QUASI_THROTTLE_SCAN};
 use tracksim::units::kph_to_mps;
+use tracksim::vehicle::hull::resistance::Grade;
+use tracksim::vehicle::hull::Ground;
 use tracksim::vehicle::model::Vehicle;
-use tracksim::vehicle::resistance::Grade;
 
 /// PI gains (throttle per m/s, per m) of the test's speed holder: slow and safe; the steady
 /// average is what matters, not the transient.

@@ -122,7 +122,7 @@ fn the_speed_loop_does_not_chatter_between_throttle_and_brake_on_descents() {
     let text = std::fs::read_to_string(format!("{root}/calibration/bradley-m2a2.toml")).unwrap();
     let cal = Vehicle::load("calibration/bradley-m2a2.toml", &text).unwrap();
     let course = Course::load(format!("{root}/calibration/munson.toml")).unwrap();
-    let driver = tracksim::sim::driver_file::DriverFile::load(format!(
+    let driver = tracksim::sim::files::driver_file::DriverFile::load(format!(
         "{root}/calibration/pid-follower.toml"
     ))
     .unwrap();

@@ -1,8 +1,8 @@
 //! Steady operating points (the dynamic model with zero accelerations) against the dynamic model
 //! and the published performance figures.
 
+use tracksim::analysis::steady::steady_point;
 use tracksim::sim::maneuver::{run_maneuver, ManeuverOptions};
-use tracksim::sim::steady::steady_point;
 use tracksim::vehicle::model::Vehicle;
 
 mod common;
@@ -171,7 +171,7 @@ fn steady_turn_strokes_give_the_merritt_belt_speeds() {
 /// other speeds (4-10x below 35 km/h) and why.
 #[test]
 fn figure_5_ratio_at_the_default_sweep_speed_is_about_twice() {
-    use tracksim::sim::performance::{min_radius_m, DEFAULT_SWEEP_SPEED_KPH};
+    use tracksim::analysis::performance::{min_radius_m, DEFAULT_SWEEP_SPEED_KPH};
     // The regime analysis of DEFAULT_SWEEP_SPEED_KPH was made on the estimate set; the
     // calibrated default's figures are in its docs too (checked below).
     let v = common::estimate_vehicle();

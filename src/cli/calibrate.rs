@@ -8,13 +8,13 @@ use clap::Args;
 use super::course_arg::{parse_speeds, TABLE1_SPEEDS};
 use super::tune::tuned_driver;
 use super::{print_json, VehicleSource};
+use crate::analysis::performance::max_speed_kph;
 use crate::calib::diagnose::{diagnose, Diagnosis, MARGINAL_MAX_TARGET_KPH};
 use crate::calib::params::{FileKind, Param, PARAMS};
 use crate::calib::{fit, summary, ErrorSummary, FitResult, Inputs, Model};
 use crate::course::builtin::MUNSON;
 use crate::quasi::paper::table1;
-use crate::sim::driver_file::PID_FOLLOWER_TOML;
-use crate::sim::performance::max_speed_kph;
+use crate::sim::files::driver_file::PID_FOLLOWER_TOML;
 use crate::vehicle::model::Vehicle;
 use drivers::TuningRule;
 

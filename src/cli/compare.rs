@@ -13,6 +13,7 @@ use serde::Serialize;
 use super::course_arg::{parse_speeds, CourseArgs, Speeds, TABLE1_SPEEDS};
 use super::record_run::{course_geometry, RunRecorder};
 use super::{print_json, VehicleSource};
+use crate::analysis::breakdown::FuelBreakdown;
 use crate::course::Course;
 use crate::plot::{write_compare_plots, ComparePlotData};
 use crate::quasi::paper::{PaperRow, Side};
@@ -20,8 +21,7 @@ use crate::quasi::{quasi_table, QuasiModel, QuasiRow, Start};
 use crate::record::{
     write_memory_recordings, MemoryRecording, RerunOptions, RerunRecorder, DEFAULT_RECORD_RATE_HZ,
 };
-use crate::sim::breakdown::FuelBreakdown;
-use crate::sim::driver_file::DriverFile;
+use crate::sim::files::driver_file::DriverFile;
 use crate::sim::lap::{run_lap, LapOptions, LapReport};
 use crate::sim::state::idx;
 use crate::units::mps_to_kph;

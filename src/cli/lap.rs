@@ -7,7 +7,7 @@ use clap::Args;
 use super::course_arg::CourseArgs;
 use super::record_run::{course_geometry, RecordTarget, RunRecorder};
 use super::{print_json, VehicleSource};
-use crate::sim::driver_file::DriverFile;
+use crate::sim::files::driver_file::DriverFile;
 use crate::sim::lap::{run_lap, LapOptions, LapReport};
 use crate::vehicle::model::Vehicle;
 

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::{print_json, VehicleSource};
+use crate::analysis::performance::{performance, PerformanceReport, DEFAULT_SWEEP_SPEED_KPH};
+use crate::analysis::steady::steady_point;
 use crate::plot::{plot_dir, write_performance_plots};
-use crate::sim::performance::{performance, PerformanceReport, DEFAULT_SWEEP_SPEED_KPH};
-use crate::sim::steady::steady_point;
 use crate::units::kph_to_mps;
 use crate::vehicle::model::Vehicle;
 

@@ -9,10 +9,10 @@ use serde::Serialize;
 
 use super::lap::load_driver;
 use super::{print_json, VehicleSource};
-use crate::sim::driver_file::{DriverFile, SchedulePoint, PID_FOLLOWER_TOML};
+use crate::analysis::tune::tune_schedule;
+use crate::sim::files::driver_file::{DriverFile, SchedulePoint, PID_FOLLOWER_TOML};
+use crate::sim::files::tune_file::write_driver_file;
 use crate::sim::lap::LapOptions;
-use crate::sim::tune::tune_schedule;
-use crate::sim::tune_file::write_driver_file;
 use crate::vehicle::model::Vehicle;
 
 /// Options of `tracksim tune`.
@@ -167,7 +167,7 @@ pub fn run(vehicle: &VehicleSource, args: &TuneArgs) -> anyhow::Result<()> {
 }
 
 fn row(d: &DriverFile, p: &SchedulePoint) -> Row {
-    let g = d.speed_gains(crate::sim::tune::UltimateGain {
+    let g = d.speed_gains(crate::sim::relay::UltimateGain {
         ku: p.ku,
         tu: p.tu,
         tu_slowest: p.tu_integral(),

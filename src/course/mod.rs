@@ -26,6 +26,7 @@ pub mod geodesy;
 pub mod geometry;
 pub mod import_csv;
 pub mod import_gpx;
+mod piece;
 pub mod projection;
 pub mod resample;
 mod samples;

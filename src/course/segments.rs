@@ -40,6 +40,7 @@
 //! ```
 
 use super::elevation::{Harmonic, Hill};
+use super::piece::{solve_lane_change, Piece};
 use crate::validate::{Checker, SpecError};
 use serde::Deserialize;
 
@@ -183,31 +184,6 @@ pub const MAX_GRADE_PCT: f64 = 100.0;
 /// maneuver, not a course).
 pub const MIN_DESIGN_RADIUS_M: f64 = super::MIN_COURSE_RADIUS_M;
 
-/// A piece of centreline whose curvature varies linearly from `k0` to `k1` over `length_m`:
-/// heading `theta(sigma) = theta0 + k0 sigma + (k1 - k0) sigma^2 / (2 length)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Piece {
-    /// Index of the `[[segment]]` it came from.
-    pub seg: usize,
-    /// Length, m.
-    pub length_m: f64,
-    /// Curvature at the start, 1/m.
-    pub k0: f64,
-    /// Curvature at the end, 1/m.
-    pub k1: f64,
-    /// Per-segment grade, rise over run, if given.
-    pub grade: Option<f64>,
-    /// True for a straight (the closure solve may change its length).
-    pub straight: bool,
-}
-
-impl Piece {
-    /// Heading change over the piece, rad.
-    pub fn turn_rad(&self) -> f64 {
-        0.5 * (self.k0 + self.k1) * self.length_m
-    }
-}
-
 /// The display name of segment `i` for messages: `segment[i]` plus its name if it has one.
 pub(crate) fn seg_label(spec: &SpecFile, i: usize) -> String {
     match &spec.segment[i].name {
@@ -350,7 +326,7 @@ pub(crate) fn expand(file: &str, spec: &SpecFile) -> Result<Vec<Piece>, SpecErro
                 if d == 0.0 {
                     return Err(c.error("offset_m", "must not be 0 (use a straight)"));
                 }
-                let (a, k) = super::design::solve_lane_change(l, d).ok_or_else(|| {
+                let (a, k) = solve_lane_change(l, d).ok_or_else(|| {
                     c.error(
                         "offset_m",
                         format!("no four-clothoid lane change moves {d} m across in {l} m"),

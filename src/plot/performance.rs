@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use super::{line_chart, plot_dir, Chart, LegendCorner, PlotError, Series};
-use crate::sim::performance::{PerformanceReport, ACCEL_TARGET_KPH};
+use crate::analysis::performance::{PerformanceReport, ACCEL_TARGET_KPH};
 
 /// Published level-road top speed of the M2A2 ODS, km/h: FM 3-22.1, as quoted in
 /// ../shared/reference/transmission-vehicle-engine.md section 2 (the calibration target).

@@ -24,8 +24,8 @@ pub use tables::{SteadyTables, TableAxes, TableResolution};
 
 use crate::course::Course;
 use crate::sim::run::SimError;
+use crate::vehicle::hull::surface::Surface;
 use crate::vehicle::model::Vehicle;
-use crate::vehicle::surface::Surface;
 
 /// Margin on the highest target of the table axes, m/s (so interpolation never clamps at it).
 const SPEED_AXIS_MARGIN_MPS: f64 = 1.0;

@@ -12,11 +12,11 @@
 use drivers::Controls;
 
 use super::axis::Axis;
-use crate::sim::plant::Ground;
 use crate::sim::run::{SimError, Simulation};
+use crate::vehicle::hull::resistance::Grade;
+use crate::vehicle::hull::surface::Surface;
+use crate::vehicle::hull::Ground;
 use crate::vehicle::model::Vehicle;
-use crate::vehicle::resistance::Grade;
-use crate::vehicle::surface::Surface;
 
 /// Longest full-throttle run, s (the vehicle is within 0.1 % of its top speed long before).
 const RUN_TIMEOUT_S: f64 = 150.0;

@@ -2,7 +2,7 @@
 //! burn rate over speed x grade x turn curvature from straight running to the minimum radius,
 //! the highest steady speed on each grade, and the highest steady speed in each turn.
 //!
-//! Every entry is a [`steady_point`](crate::sim::steady::steady_point_scan): the dynamic model
+//! Every entry is a [`steady_point`](crate::analysis::steady::steady_point_scan): the dynamic model
 //! with all accelerations zero. Curvature is tabulated rather than radius because the fuel rate
 //! is smooth in `kappa = 1/R` down to straight running (`kappa = 0`), where `R` is infinite.
 //! Points the vehicle cannot hold are NaN; the lap calculation never asks for them because its
@@ -12,9 +12,9 @@
 use serde::Serialize;
 
 use super::axis::{trilinear, Axis};
-use crate::sim::steady::{steady_point_scan, QUASI_THROTTLE_SCAN};
+use crate::analysis::steady::{steady_point_scan, QUASI_THROTTLE_SCAN};
+use crate::vehicle::hull::surface::Surface;
 use crate::vehicle::model::Vehicle;
-use crate::vehicle::surface::Surface;
 
 /// Bisection steps of the speed limits (2^-24 of the bracket, below 0.01 km/h).
 const SPEED_BISECTION_STEPS: usize = 24;

@@ -6,18 +6,18 @@ use drivers::{Driver, DriverTelemetry, PathFollower, PathPreview, PidGains, Pose
 use serde::Serialize;
 
 use super::audit::EnergyAudit;
-use super::driver_file::DriverFile;
-use super::maneuver::{driver_steps, ManeuverError, StepHook};
+use super::files::driver_file::DriverFile;
+use super::maneuver::{ManeuverError, StepHook};
 use super::pace::RealtimePacer;
 use super::pedals::PedalCrossings;
-use super::plant::Ground;
-use super::run::Simulation;
+use super::relay::{robust_speed_loop_gains, UltimateGain};
+use super::run::{driver_steps, Simulation};
 use super::state::idx;
-use super::tune::{robust_speed_loop_gains, UltimateGain};
 use crate::course::Course;
 use crate::units::{kph_to_mps, mps_to_kph};
+use crate::vehicle::hull::resistance::Grade;
+use crate::vehicle::hull::Ground;
 use crate::vehicle::model::Vehicle;
-use crate::vehicle::resistance::Grade;
 
 /// Lap settings.
 #[derive(Debug, Clone, PartialEq)]

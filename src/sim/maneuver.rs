@@ -6,11 +6,12 @@ use drivers::{Driver, DriverTelemetry, ManeuverPlan, Phase, ScriptedManeuver, Tu
 use serde::Serialize;
 
 use super::audit::EnergyAudit;
-use super::plant::{Ground, StepSignals};
-use super::run::{SimError, Simulation};
+use super::plant::StepSignals;
+use super::relay::{speed_loop_gains, RelayError, UltimateGain};
+use super::run::{driver_steps, SimError, Simulation};
 use super::state::idx;
-use super::tune::{speed_loop_gains, UltimateGain};
 use crate::units::{kph_to_mps, mps_to_kph};
+use crate::vehicle::hull::Ground;
 use crate::vehicle::model::Vehicle;
 
 /// Script settings of the maneuver (not vehicle parameters).
@@ -79,16 +80,6 @@ impl Default for ManeuverOptions {
     }
 }
 
-/// The driver acts every 10 ms (100 Hz) whatever the integration step, holding its controls in
-/// between, so the driver's own discretisation does not change with the step size (a human's
-/// corrections are slower still; the relay tuning runs at the same rate).
-pub const DRIVER_PERIOD_S: f64 = 0.01;
-
-/// Integration steps per driver update at step `dt_s` (the driver period rounded to whole steps).
-pub fn driver_steps(dt_s: f64) -> usize {
-    (DRIVER_PERIOD_S / dt_s).round().max(1.0) as usize
-}
-
 /// Longest steer entry before the set radius counts as unreachable, s (a normal entry takes a
 /// few seconds at the default yoke rate).
 pub const ENTRY_TIMEOUT_S: f64 = 30.0;
@@ -130,6 +121,9 @@ pub enum ManeuverError {
     /// The simulation ended early.
     #[error(transparent)]
     Sim(#[from] SimError),
+    /// The speed loop could not be measured.
+    #[error(transparent)]
+    Relay(#[from] RelayError),
     /// The request is outside what the vehicle can do.
     #[error("{0}")]
     Infeasible(String),
@@ -161,7 +155,7 @@ pub fn run_maneuver(
         .surface(surface)
         .map_err(|e| ManeuverError::Infeasible(e.to_string()))?;
     let ground = Ground {
-        grade: crate::vehicle::resistance::Grade::LEVEL,
+        grade: crate::vehicle::hull::resistance::Grade::LEVEL,
         surface: surf,
     };
     let v_set = kph_to_mps(speed_kph);

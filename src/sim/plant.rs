@@ -13,10 +13,10 @@ use std::cell::Cell;
 
 use crate::units::G;
 use crate::vehicle::drivetrain::{DrivetrainInput, DrivetrainParams, DrivetrainSolution};
+use crate::vehicle::hull::resistance::Resistance;
+use crate::vehicle::hull::steering::{TurnInput, TurnResistance};
+use crate::vehicle::hull::Ground;
 use crate::vehicle::model::Vehicle;
-use crate::vehicle::resistance::{Grade, Resistance};
-use crate::vehicle::steering::{TurnInput, TurnResistance};
-use crate::vehicle::surface::Surface;
 use crate::vehicle::transmission::controller::StrokeLimit;
 use crate::vehicle::transmission::ratio_control::{ControllerState, RatioController};
 use crate::vehicle::transmission::OperatingPoint;
@@ -28,15 +28,6 @@ use super::state::{idx, PlantState, N_STATES};
 /// hull speed (m/s): a smooth stand-in for Coulomb friction at rest, so an explicit integrator
 /// needs no event handling. 0.5 rad/s of sprocket is 0.14 m/s of track.
 pub const REVERSAL_SMOOTHING: f64 = 0.5;
-
-/// The ground under the vehicle at this instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Ground {
-    /// Grade in the driving direction.
-    pub grade: Grade,
-    /// Surface.
-    pub surface: Surface,
-}
 
 /// Every signal of one step (SI), for recording and audits.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -261,8 +252,8 @@ impl<'v> Plant<'v> {
         deriv[idx::E_STEER] = -turn.yaw_moment_nm * yaw_rate;
         deriv[idx::E_SLIP] = slip;
         deriv[idx::E_BRAKE] = brake[0] * s[0] + brake[1] * s[1];
-        let adhesion = crate::vehicle::steering::Steering::adhesion(
-            &crate::vehicle::steering::SprocketForces {
+        let adhesion = crate::vehicle::hull::steering::Steering::adhesion(
+            &crate::vehicle::hull::steering::SprocketForces {
                 left_n: fl,
                 right_n: fr,
             },

@@ -10,9 +10,10 @@ use drivers::{Controls, Observation, PathPreview, Pose};
 use thiserror::Error;
 
 use super::integrator::AdamsBashforth3;
-use super::plant::{Ground, Plant, StepSignals};
+use super::plant::{Plant, StepSignals};
 use super::state::{idx, PlantState, N_STATES};
-use crate::vehicle::fuel_response::FuelResponse;
+use crate::vehicle::engine::fuel_response::FuelResponse;
+use crate::vehicle::hull::Ground;
 use crate::vehicle::model::Vehicle;
 use crate::vehicle::transmission::ratio_control::ControllerState;
 
@@ -49,6 +50,16 @@ pub enum SimError {
         /// Strokes.
         stroke: [f64; 2],
     },
+}
+
+/// The driver acts every 10 ms (100 Hz) whatever the integration step, holding its controls in
+/// between, so the driver's own discretisation does not change with the step size (a human's
+/// corrections are slower still; the relay tuning runs at the same rate).
+pub const DRIVER_PERIOD_S: f64 = 0.01;
+
+/// Integration steps per driver update at step `dt_s` (the driver period rounded to whole steps).
+pub fn driver_steps(dt_s: f64) -> usize {
+    (DRIVER_PERIOD_S / dt_s).round().max(1.0) as usize
 }
 
 /// Names of the state vector entries, for diagnoses.

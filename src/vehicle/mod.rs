@@ -1,14 +1,23 @@
-//! The plant, one file per subsystem.
+//! The plant, one module per link of the power chain, in the order power flows:
+//!
+//! ```text
+//! engine -> transmission -> drivetrain -> hull
+//! ```
+//!
+//! | module | what it holds |
+//! |---|---|
+//! | [`engine`] | the diesel on its command schedule: torque, friction, fan and accessories, fuel; its `[engine]` spec and checks apart ([`engine::spec`]) |
+//! | [`transmission`] | the HMPT500-3: gear network, hydrostatic units, ranges, losses, the ratio controller |
+//! | [`drivetrain`] | the nine simultaneous equations joining engine, sprockets and hull accelerations |
+//! | [`hull`] | the planar body, its resistances and Merritt steering on the ground under it |
+//! | [`model`] | the whole [`model::Vehicle`], built and checked from one vehicle file |
+//! | [`parts_spec`] | the engine, steering, resistance and surface tables of a vehicle file read on their own |
 
 pub mod drivetrain;
 pub mod engine;
-pub mod fuel_response;
+pub mod hull;
 pub mod model;
 pub mod parts_spec;
-pub mod resistance;
-pub mod steering;
-pub mod surface;
-pub mod table;
 pub mod transmission;
 
 use serde::Deserialize;

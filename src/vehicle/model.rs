@@ -5,34 +5,17 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 use super::drivetrain::DrivetrainParams;
+use super::engine::fuel_response::FuelResponseSpec;
 use super::engine::Engine;
-use super::fuel_response::FuelResponseSpec;
+use super::hull::resistance::Resistance;
+use super::hull::steering::Steering;
+use super::hull::surface::Surface;
+use super::hull::HullSpec;
 use super::parts_spec::PlantPartsSpec;
-use super::resistance::Resistance;
-use super::steering::Steering;
-use super::surface::Surface;
 use super::transmission::controller::RangeSchedule;
 use super::transmission::Transmission;
 use super::{TransmissionFile, BRADLEY_M2A2_NAME, BRADLEY_M2A2_TOML};
 use crate::validate::{parse_toml, Checker, SpecError};
-
-/// `[hull]`: the planar body.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HullSpec {
-    /// Vehicle mass, kg.
-    pub mass_kg: f64,
-    /// Yaw inertia about the centre of gravity, kg·m².
-    pub yaw_inertia_kgm2: f64,
-    /// Largest service-brake torque per sprocket, N·m.
-    pub brake_torque_max_nm: f64,
-    /// Hull length, m (for drawing).
-    pub length_m: f64,
-    /// Width over the tracks, m (for drawing).
-    pub width_m: f64,
-    /// Height, m (for drawing).
-    pub height_m: f64,
-}
 
 #[derive(Debug, Clone, Deserialize)]
 struct CoreSpec {

@@ -9,8 +9,8 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use super::surface::Surface;
-use super::{engine::EngineSpec, resistance::ResistanceSpec, steering::SteeringSpec};
+use super::engine::EngineSpec;
+use super::hull::{resistance::ResistanceSpec, steering::SteeringSpec, surface::Surface};
 use crate::validate::{parse_toml, Checker, SpecError};
 
 /// The default vehicle file, embedded so a bare run works from any folder.

@@ -4,13 +4,13 @@
 use drivers::Controls;
 use serde::Serialize;
 
-use super::plant::Ground;
-use super::run::{SimError, Simulation};
 use super::steady::steady_point;
+use crate::sim::run::{SimError, Simulation};
 use crate::units::{kph_to_mps, mps_to_kph};
+use crate::vehicle::hull::resistance::Grade;
+use crate::vehicle::hull::surface::Surface;
+use crate::vehicle::hull::Ground;
 use crate::vehicle::model::Vehicle;
-use crate::vehicle::resistance::Grade;
-use crate::vehicle::surface::Surface;
 
 /// Bisection steps on speed or radius (2^-30 of the bracket).
 const BISECTION_STEPS: usize = 30;

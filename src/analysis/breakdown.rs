@@ -11,7 +11,7 @@
 
 use serde::Serialize;
 
-use super::audit::EnergyAudit;
+use crate::sim::audit::EnergyAudit;
 
 /// Fuel per sink, L.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]

@@ -3,7 +3,7 @@
 //! provenance in a TOML comment.
 //!
 //! The schedule is a table of target speed -> ultimate gain `Ku`, ultimate period `Tu` and bias
-//! throttle, measured by relay feedback (`tracksim tune`, [`super::tune::relay_speed_loop`]), plus
+//! throttle, measured by relay feedback (`tracksim tune`, [`crate::sim::relay::relay_speed_loop`]), plus
 //! the name of the Ziegler-Nichols-family rule that turns them into PID gains
 //! (steering-course-driver.md section 4.4). A lap linearly interpolates the schedule at its target
 //! speed; outside the table's range the lap measures the loop by relay itself.
@@ -13,14 +13,14 @@ use std::path::Path;
 use drivers::{FollowerParams, PidGains, TuningRule};
 use serde::Deserialize;
 
-use super::tune::UltimateGain;
+use crate::sim::relay::UltimateGain;
 use crate::units::G;
 use crate::validate::{parse_toml, Checker, SpecError};
 
 /// File name of the embedded default driver file in errors.
 pub const PID_FOLLOWER_NAME: &str = "<embedded drivers/pid-follower.toml>";
 /// The embedded default driver file (written by `tracksim tune`).
-pub const PID_FOLLOWER_TOML: &str = include_str!("../../drivers/pid-follower.toml");
+pub const PID_FOLLOWER_TOML: &str = include_str!("../../../drivers/pid-follower.toml");
 
 /// The `[lateral]` table: the skid-steer Stanley law and its inner yaw-rate loop
 /// (see [`drivers::follower`]).

@@ -14,10 +14,10 @@
 use serde::Serialize;
 
 use crate::units::{mps_to_kph, radps_to_rpm};
+use crate::vehicle::hull::resistance::{Grade, Resistance};
+use crate::vehicle::hull::steering::{SprocketForces, Steering, TurnInput};
+use crate::vehicle::hull::surface::Surface;
 use crate::vehicle::model::Vehicle;
-use crate::vehicle::resistance::{Grade, Resistance};
-use crate::vehicle::steering::{SprocketForces, Steering, TurnInput};
-use crate::vehicle::surface::Surface;
 use crate::vehicle::transmission::controller::RangeSlot;
 use crate::vehicle::transmission::ratio_control::RatioController;
 

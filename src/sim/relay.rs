@@ -8,9 +8,26 @@
 
 use drivers::{Controls, Pid, PidGains};
 
-use super::plant::Ground;
-use super::run::{SimError, Simulation};
+use super::run::{driver_steps, SimError, Simulation};
+use crate::vehicle::hull::Ground;
 use crate::vehicle::model::Vehicle;
+
+/// Why the speed loop could not be measured.
+#[derive(Debug, thiserror::Error)]
+pub enum RelayError {
+    /// The simulation ended early.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// No sustained oscillation appeared.
+    #[error(
+        "the speed loop would not oscillate under relay feedback at {speed_kph} km/h: \
+         the speed is probably above what the vehicle reaches"
+    )]
+    NoOscillation {
+        /// The set speed, km/h.
+        speed_kph: f64,
+    },
+}
 
 /// Relay amplitude in throttle: large enough to give a clear oscillation, small enough to stay on
 /// the command schedule's smooth part.
@@ -57,7 +74,7 @@ pub fn relay_speed_loop(
     let mut throttle_avg = 0.0;
     let mut n_avg = 0usize;
     let mut pid = Pid::new(SETTLE_GAINS, 0.0, 1.0);
-    let every = super::maneuver::driver_steps(dt_s);
+    let every = driver_steps(dt_s);
     let mut k = 0usize;
     let mut c = Controls::default();
     while sim.state.t < SETTLE_S {
@@ -130,16 +147,12 @@ pub fn speed_loop_gains(
     speed_kph: f64,
     dt_s: f64,
     given: Option<UltimateGain>,
-) -> Result<UltimateGain, super::maneuver::ManeuverError> {
+) -> Result<UltimateGain, RelayError> {
     if let Some(ug) = given {
         return Ok(ug);
     }
-    relay_speed_loop(vehicle, ground, crate::units::kph_to_mps(speed_kph), dt_s)?.ok_or_else(|| {
-        super::maneuver::ManeuverError::Infeasible(format!(
-            "the speed loop would not oscillate under relay feedback at {speed_kph} km/h: \
-             the speed is probably above what the vehicle reaches"
-        ))
-    })
+    relay_speed_loop(vehicle, ground, crate::units::kph_to_mps(speed_kph), dt_s)?
+        .ok_or(RelayError::NoOscillation { speed_kph })
 }
 
 /// Grades (fractions) of the relay tests behind one schedule entry: level and climbs up to 6 %,
@@ -164,12 +177,12 @@ pub const TUNE_GRADES: [f64; 5] = [0.0, 0.01, 0.02, 0.04, 0.06];
 /// Munson). A grade where the speed cannot be held (no oscillation) is skipped; level must work.
 pub fn robust_speed_loop_gains(
     vehicle: &Vehicle,
-    surface: crate::vehicle::surface::Surface,
+    surface: crate::vehicle::hull::surface::Surface,
     speed_kph: f64,
     dt_s: f64,
-) -> Result<UltimateGain, super::maneuver::ManeuverError> {
+) -> Result<UltimateGain, RelayError> {
     let at = |g: f64| Ground {
-        grade: crate::vehicle::resistance::Grade::from_fraction(g),
+        grade: crate::vehicle::hull::resistance::Grade::from_fraction(g),
         surface,
     };
     let mut best = speed_loop_gains(vehicle, at(TUNE_GRADES[0]), speed_kph, dt_s, None)?;
@@ -185,54 +198,4 @@ pub fn robust_speed_loop_gains(
     }
     best.tu_slowest = tu_max;
     Ok(best)
-}
-
-/// Runs [`robust_speed_loop_gains`] (the vehicle's default surface) at each of
-/// `speeds_kph`, spread over up to `threads` worker threads; the result is in the order of
-/// `speeds_kph` and does not depend on `threads`. A speed without a sustained oscillation is an
-/// error naming it.
-pub fn tune_schedule(
-    vehicle: &Vehicle,
-    speeds_kph: &[f64],
-    dt_s: f64,
-    threads: usize,
-) -> Result<Vec<super::driver_file::SchedulePoint>, super::maneuver::ManeuverError> {
-    use super::maneuver::ManeuverError;
-    let surface = vehicle
-        .surface(&vehicle.default_surface)
-        .map_err(|e| ManeuverError::Infeasible(e.to_string()))?;
-    let one = |kph: f64| -> Result<super::driver_file::SchedulePoint, ManeuverError> {
-        if !(kph.is_finite() && kph > 0.0) {
-            return Err(ManeuverError::Infeasible(format!(
-                "tune speeds must be positive, found {kph} km/h"
-            )));
-        }
-        let ug = robust_speed_loop_gains(vehicle, surface, kph, dt_s)?;
-        Ok(super::driver_file::SchedulePoint {
-            speed_kph: kph,
-            ku: ug.ku,
-            tu: ug.tu,
-            tu_slowest: Some(ug.tu_slowest),
-            bias_throttle: ug.bias_throttle,
-        })
-    };
-    let threads = threads.clamp(1, speeds_kph.len().max(1));
-    let chunk = speeds_kph.len().div_ceil(threads).max(1);
-    let results: Vec<Result<_, ManeuverError>> = std::thread::scope(|sc| {
-        let handles: Vec<_> = speeds_kph
-            .chunks(chunk)
-            .map(|c| sc.spawn(move || c.iter().map(|&k| one(k)).collect::<Vec<_>>()))
-            .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| {
-                h.join().unwrap_or_else(|_| {
-                    vec![Err(ManeuverError::Infeasible(
-                        "a relay-test thread panicked".into(),
-                    ))]
-                })
-            })
-            .collect()
-    });
-    results.into_iter().collect()
 }

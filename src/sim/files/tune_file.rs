@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use drivers::TuningRule;
 
 use super::driver_file::SchedulePoint;
-use super::tune::{MEASURED_CYCLES, RELAY_AMPLITUDE, SETTLE_S, TUNE_GRADES, WARMUP_CYCLES};
+use crate::sim::relay::{MEASURED_CYCLES, RELAY_AMPLITUDE, SETTLE_S, TUNE_GRADES, WARMUP_CYCLES};
 
 /// The tune grades in percent, e.g. `0/+1/+2`.
 fn grades_pct() -> String {
@@ -130,7 +130,7 @@ pub fn write_driver_file(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::driver_file::{DriverFile, PID_FOLLOWER_TOML};
+    use crate::sim::files::driver_file::{DriverFile, PID_FOLLOWER_TOML};
 
     #[test]
     fn the_embedded_driver_file_is_what_tune_writes() {
