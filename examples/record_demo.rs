@@ -3,8 +3,9 @@
 //!
 //! ```text
 //! cargo run --release --example record_demo -- [OUT.rrd] [ROWS] [--csv OUT.csv] [--null] [--connect URL] [--distance]
-//! ../shared/tools/rerun-cli rrd verify OUT.rrd
-//! ../shared/tools/rrd-screenshot OUT.rrd shot.png
+//! pip install rerun-sdk==0.36.3   # the viewer and CLI matching the `rerun` crate
+//! rerun rrd verify OUT.rrd
+//! rerun OUT.rrd
 //! ```
 //! Defaults: `record_demo.rrd`, 15,000 rows (five minutes at 50 Hz). It prints the wall time
 //! of the recording loop plus `finish`, the time per row and the file size per row.

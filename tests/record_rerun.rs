@@ -1,10 +1,11 @@
 //! The Rerun recorder end to end: a synthetic run written to a temporary `.rrd`, read back by
-//! independent tools when they are installed (the Rerun CLI's `rrd verify` and the Python SDK),
-//! and the failure paths (bad path, full disk, short rows, a run that never calls `finish`).
+//! independent tools (the Rerun CLI's `rrd verify` and the Python SDK, installed by the test
+//! when missing), its plot names, legends and time axes checked in the blueprint, and the
+//! failure paths (bad path, full disk, short rows, a run that never calls `finish`).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::mpsc;
+use std::sync::{mpsc, OnceLock};
 use std::time::Duration;
 
 use tracksim::record::synthetic::CircleRun;
@@ -62,28 +63,90 @@ fn small_blocks() -> RerunOptions {
     }
 }
 
-/// The Rerun CLI shipped with the project (`../shared/tools/rerun-cli`), if present.
-fn rerun_cli() -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/rerun-cli");
-    p.exists().then_some(p)
+/// The Rerun Python SDK the recordings are written for (it matches the `rerun` crate, 0.36.3).
+const RERUN_SDK_VERSION: &str = "0.36.3";
+
+/// A Python interpreter with the Rerun SDK at [`RERUN_SDK_VERSION`], which also runs the Rerun
+/// CLI (`python -m rerun_cli`): `$RERUN_PYTHON`, else `python3` when it has that version, else
+/// a virtual environment this test makes once in the build's scratch folder with
+/// `pip install rerun-sdk==0.36.3`. `None` (the caller skips, saying why) when none of these
+/// works, e.g. without Python or network.
+fn rerun_python() -> Option<PathBuf> {
+    static PYTHON: OnceLock<Option<PathBuf>> = OnceLock::new();
+    PYTHON.get_or_init(find_or_install_rerun_sdk).clone()
 }
 
-/// A Python interpreter that can `import rerun`: `$RERUN_PYTHON`, the CLI's venv, or python3.
-fn rerun_python() -> Option<PathBuf> {
-    let mut candidates: Vec<PathBuf> = Vec::new();
+fn has_rerun_sdk(py: &Path) -> bool {
+    Command::new(py)
+        .args([
+            "-c",
+            "import sys, rerun, rerun.experimental; sys.exit(rerun.__version__ != sys.argv[1])",
+            RERUN_SDK_VERSION,
+        ])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+fn find_or_install_rerun_sdk() -> Option<PathBuf> {
     if let Ok(p) = std::env::var("RERUN_PYTHON") {
-        candidates.push(p.into());
+        let p = PathBuf::from(p);
+        if has_rerun_sdk(&p) {
+            return Some(p);
+        }
+        eprintln!(
+            "RERUN_PYTHON={} has no rerun-sdk {RERUN_SDK_VERSION}",
+            p.display()
+        );
     }
-    if let Ok(home) = std::env::var("HOME") {
-        candidates.push(Path::new(&home).join(".cache/rerun-sdk-0.36.3/bin/python"));
+    if has_rerun_sdk(Path::new("python3")) {
+        return Some("python3".into());
     }
-    candidates.push("python3".into());
-    candidates.into_iter().find(|py| {
-        Command::new(py)
-            .args(["-c", "import rerun.experimental"])
-            .output()
-            .is_ok_and(|o| o.status.success())
-    })
+    let venv =
+        Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("rerun-sdk-{RERUN_SDK_VERSION}"));
+    let py = venv.join("bin/python");
+    if has_rerun_sdk(&py) {
+        return Some(py);
+    }
+    // Built beside and renamed, so an interrupted install is never taken for a finished one.
+    let partial = venv.with_extension(format!("partial-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&partial);
+    eprintln!(
+        "installing rerun-sdk=={RERUN_SDK_VERSION} into {}",
+        venv.display()
+    );
+    let made = Command::new("python3")
+        .arg("-m")
+        .arg("venv")
+        .arg(&partial)
+        .status()
+        .is_ok_and(|s| s.success())
+        && Command::new(partial.join("bin/python"))
+            .args(["-m", "pip", "install", "--quiet", "--timeout", "60"])
+            .arg(format!("rerun-sdk=={RERUN_SDK_VERSION}"))
+            .status()
+            .is_ok_and(|s| s.success());
+    if !made {
+        eprintln!(
+            "could not install rerun-sdk=={RERUN_SDK_VERSION} (no python3 -m venv, or no network)"
+        );
+        let _ = std::fs::remove_dir_all(&partial);
+        return None;
+    }
+    if std::fs::rename(&partial, &venv).is_err() {
+        // Another test process finished first; use its environment.
+        let _ = std::fs::remove_dir_all(&partial);
+    }
+    has_rerun_sdk(&py).then_some(py)
+}
+
+/// Runs the Rerun CLI of `py`'s SDK with `args` on `path`.
+fn rerun_cli(py: &Path, args: &[&str], path: &Path) -> std::process::Output {
+    Command::new(py)
+        .args(["-m", "rerun_cli"])
+        .args(args)
+        .arg(path)
+        .output()
+        .unwrap()
 }
 
 #[test]
@@ -108,36 +171,24 @@ fn synthetic_run_writes_a_readable_rrd() {
     // fourcc, version, then the encoding options: compression off (0; LZ4 is 1), protobuf
     assert_eq!(bytes[8], 0, "written uncompressed (record::rerun::sink)");
 
-    match rerun_cli() {
-        Some(cli) => {
-            let out = Command::new(&cli)
-                .args(["rrd", "verify"])
-                .arg(&path)
-                .output()
-                .unwrap();
-            let text = String::from_utf8_lossy(&out.stdout).to_string()
-                + &String::from_utf8_lossy(&out.stderr);
-            assert!(out.status.success(), "rrd verify failed: {text}");
-            let stats = Command::new(&cli)
-                .args(["rrd", "stats"])
-                .arg(&path)
-                .output()
-                .unwrap();
-            let stats = String::from_utf8_lossy(&stats.stdout);
-            assert!(
-                stats.contains("StoreId(Blueprint"),
-                "no blueprint store in\n{stats}"
-            );
-        }
-        None => eprintln!("skipped rrd verify: ../shared/tools/rerun-cli not found"),
-    }
-
     let Some(py) = rerun_python() else {
         eprintln!(
-            "skipped Python read-back: no interpreter with the `rerun` package (set RERUN_PYTHON)"
+            "skipped rrd verify and Python read-back: no rerun-sdk {RERUN_SDK_VERSION} \
+             (set RERUN_PYTHON to an interpreter that has it)"
         );
         return;
     };
+    let out = rerun_cli(&py, &["rrd", "verify"], &path);
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "rrd verify failed: {text}");
+    let stats = rerun_cli(&py, &["rrd", "stats"], &path);
+    let stats = String::from_utf8_lossy(&stats.stdout);
+    assert!(
+        stats.contains("StoreId(Blueprint"),
+        "no blueprint store in\n{stats}"
+    );
+
     let script = r#"
 import sys, json
 from rerun.experimental import RrdReader
@@ -161,14 +212,36 @@ for chunk in reader.stream():
     if str(chunk.entity_path) == "/signals":
         plotted |= {n for n in chunk.to_record_batch().schema.names if "/" in n}
 mapped = []
+# Per visualizer: the component it draws and its legend (series names); per view: its class;
+# per time-axis property: its view, link and the kind of each end of its range.
+source, legend, views, axes = {}, {}, {}, {}
+def kinds(union):
+    names = {union.type.type_codes[i]: union.type.field(i).name for i in range(union.type.num_fields)}
+    return [names[c] for c in union.type_codes.to_pylist()]
 for chunk in reader.stream(store=reader.blueprints()[0]):
     rb = chunk.to_record_batch()
+    e = str(chunk.entity_path)
     for n in rb.schema.names:
         if n.endswith("component_map"):
             for row in rb.column(n).to_pylist():
                 mapped += [m["source_component"] for m in row if m["target"] == "Scalars:scalars"]
+                source[e] = [m["source_component"] for m in row][0]
+    if "SeriesLines:names" in rb.schema.names:
+        legend[e] = rb.column("SeriesLines:names").to_pylist()[-1]
+    if "ViewBlueprint:class_identifier" in rb.schema.names:
+        views[e] = rb.column("ViewBlueprint:class_identifier").to_pylist()[-1][0]
+    if e.endswith("/TimeAxis"):
+        r = rb.column("TimeAxis:view_range").values
+        axes[e[: -len("/TimeAxis")]] = {
+            "link": rb.column("TimeAxis:link").to_pylist()[-1],
+            "start": kinds(r.field("start")),
+            "end": kinds(r.field("end")),
+        }
+legends = {source[e]: names for e, names in legend.items() if e in source}
 print(json.dumps({"rows": rows, "first": repr(values[0][1]), "last": repr(values[-1][1]), "n": len(values),
-                  "plotted": sorted(plotted), "mapped": sorted(mapped)}))
+                  "plotted": sorted(plotted), "mapped": sorted(mapped), "legends": legends,
+                  "plot_views": sorted(v for v, c in views.items() if c == "TimeSeries"),
+                  "axes": axes}))
 "#;
     let out = Command::new(&py)
         .args(["-c", script])
@@ -202,6 +275,59 @@ print(json.dumps({"rows": rows, "first": repr(values[0][1]), "last": repr(values
     assert_eq!(report["mapped"], report["plotted"], "{report}");
     // 100 profile points plus the style row at the first point.
     assert_eq!(report["rows"]["/vehicle/speed/quasi"], 101, "{report}");
+
+    // Plots are named by what they hold (the signal table's plot names), and each legend names
+    // every series of its plot by the signal's label and unit, in signal order.
+    let plotted: Vec<&str> = plotted.iter().map(|v| v.as_str().unwrap()).collect();
+    for name in ["transmission/state", "tracks/speed", "driver/controls"] {
+        assert!(plotted.contains(&name), "no plot {name}: {report}");
+    }
+    assert!(
+        plotted.iter().all(|n| !n.contains("_more")),
+        "a plot name made of a signal path and a count: {plotted:?}"
+    );
+    let signals = CircleRun::signals();
+    for plot in &plotted {
+        let expected: Vec<String> = signals
+            .signals()
+            .iter()
+            .filter(|s| s.plot == Some(*plot) || (s.plot.is_none() && s.entity == *plot))
+            .map(|s| s.display_name())
+            .collect();
+        if !expected.is_empty() {
+            assert_eq!(
+                report["legends"][*plot],
+                serde_json::json!(expected),
+                "legend of {plot}: {report}"
+            );
+        }
+    }
+    assert_eq!(
+        report["legends"]["transmission/state"]
+            .as_array()
+            .map(Vec::len),
+        Some(5),
+        "{report}"
+    );
+
+    // Every plot view opens on the whole run: its own time axis, unbounded at both ends.
+    let views = report["plot_views"].as_array().unwrap();
+    assert_eq!(views.len(), plotted.len(), "one view per plot: {report}");
+    for view in views {
+        let axis = &report["axes"][view.as_str().unwrap()];
+        assert_eq!(
+            axis["start"],
+            serde_json::json!(["Infinite"]),
+            "{view}: {axis}"
+        );
+        assert_eq!(
+            axis["end"],
+            serde_json::json!(["Infinite"]),
+            "{view}: {axis}"
+        );
+        // LinkAxis::Independent (a linked axis would ignore the view's own range).
+        assert_eq!(axis["link"], serde_json::json!([1]), "{view}: {axis}");
+    }
 }
 
 /// Regression: `finish` once deadlocked when every block came back to a full return pool.
@@ -299,13 +425,16 @@ fn dropping_without_finish_keeps_what_was_recorded() {
         (dropped - done).abs() < 0.05 * done,
         "dropped {dropped} vs finished {done}"
     );
-    if let Some(cli) = rerun_cli() {
-        let ok = Command::new(cli)
-            .args(["rrd", "verify"])
-            .arg(&path)
-            .status()
-            .unwrap();
-        assert!(ok.success(), "dropped recording does not verify");
+    match rerun_python() {
+        Some(py) => {
+            let out = rerun_cli(&py, &["rrd", "verify"], &path);
+            assert!(
+                out.status.success(),
+                "dropped recording does not verify: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        None => eprintln!("skipped rrd verify: no rerun-sdk {RERUN_SDK_VERSION}"),
     }
 }
 

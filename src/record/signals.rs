@@ -30,6 +30,10 @@ pub struct Signal {
     pub label: &'static str,
     /// Unit of the value as recorded, e.g. `"rpm"`, `"m/s"`, `"1"` for a ratio.
     pub unit: &'static str,
+    /// The plot the signal shares with others, named by what the plot holds
+    /// (`"tracks/torque"`), set with [`Signal::in_plot`]; `None` lets the Rerun recorder group
+    /// it with the signals of its subsystem that share its unit.
+    pub plot: Option<&'static str>,
 }
 
 impl Signal {
@@ -39,6 +43,17 @@ impl Signal {
             entity,
             label,
             unit,
+            plot: None,
+        }
+    }
+
+    /// The same signal drawn in the plot `plot`: a path under the signal's subsystem, named by
+    /// what the plot holds (`"tracks/torque"` for the sprocket and brake torques of both
+    /// tracks). Every signal of one plot must have the same unit (they share one value axis).
+    pub const fn in_plot(self, plot: &'static str) -> Self {
+        Self {
+            plot: Some(plot),
+            ..self
         }
     }
 
@@ -102,13 +117,63 @@ impl SignalSet {
     }
 
     /// Checks that every entity path is well formed, unique, outside the reserved roots, and
-    /// not a path prefix of another signal (a plot of `a/b/**` would otherwise swallow `a/b/c`).
+    /// not a path prefix of another signal (a plot of `a/b/**` would otherwise swallow `a/b/c`);
+    /// and that every plot name ([`Signal::in_plot`]) is a path under its signals' subsystem
+    /// that is no signal's path nor nests with one, shared only by signals of one unit.
     pub fn validate(&self) -> Result<(), RecordError> {
         let bad = |entity: &str, reason: &str| RecordError::BadSignal {
             entity: entity.to_owned(),
             reason: reason.to_owned(),
         };
+        let nested = |a: &str, b: &str| {
+            b.len() > a.len() && b.starts_with(a) && b.as_bytes()[a.len()] == b'/'
+        };
         for (i, s) in self.signals.iter().enumerate() {
+            if let Some(plot) = s.plot {
+                if !is_entity_path(plot) || plot.split('/').next() != Some(s.group()) {
+                    return Err(bad(
+                        s.entity,
+                        &format!(
+                            "plot `{plot}`: expected a path of [a-z0-9_] segments under `{}/`",
+                            s.group()
+                        ),
+                    ));
+                }
+                if let Some(o) = self
+                    .signals
+                    .iter()
+                    .find(|o| o.entity == plot || nested(o.entity, plot) || nested(plot, o.entity))
+                {
+                    return Err(bad(
+                        s.entity,
+                        &format!("plot `{plot}` would clash with the signal `{}`", o.entity),
+                    ));
+                }
+                if let Some(q) = self
+                    .signals
+                    .iter()
+                    .filter_map(|o| o.plot)
+                    .find(|&q| nested(q, plot) || nested(plot, q))
+                {
+                    return Err(bad(
+                        s.entity,
+                        &format!("plot `{plot}` nests with the plot `{q}`"),
+                    ));
+                }
+                if let Some(o) = self
+                    .signals
+                    .iter()
+                    .find(|o| o.plot == Some(plot) && o.unit != s.unit)
+                {
+                    return Err(bad(
+                        s.entity,
+                        &format!(
+                            "plot `{plot}` holds `{}` in {} and this signal in {}; a plot has one unit",
+                            o.entity, o.unit, s.unit
+                        ),
+                    ));
+                }
+            }
             if !is_entity_path(s.entity) {
                 return Err(bad(
                     s.entity,
@@ -125,9 +190,6 @@ impl SignalSet {
                 if other.entity == s.entity {
                     return Err(bad(s.entity, "appears twice in the signal set"));
                 }
-                let nested = |a: &str, b: &str| {
-                    b.len() > a.len() && b.starts_with(a) && b.as_bytes()[a.len()] == b'/'
-                };
                 if nested(s.entity, other.entity) || nested(other.entity, s.entity) {
                     return Err(bad(
                         s.entity,
@@ -190,6 +252,33 @@ mod tests {
             let err = SignalSet::new(table).validate().unwrap_err().to_string();
             assert!(err.contains(what), "{err} should mention {what}");
         }
+        const PLOT_OUTSIDE: &[Signal] = &[Signal::new("a/b", "x", "1").in_plot("c/d")];
+        const PLOT_IS_SIGNAL: &[Signal] = &[
+            Signal::new("a/b", "x", "1").in_plot("a/c"),
+            Signal::new("a/c", "y", "1"),
+        ];
+        const PLOT_UNITS: &[Signal] = &[
+            Signal::new("a/b", "x", "1").in_plot("a/p"),
+            Signal::new("a/c", "y", "m").in_plot("a/p"),
+        ];
+        const PLOT_NESTS: &[Signal] = &[
+            Signal::new("a/b", "x", "1").in_plot("a/p"),
+            Signal::new("a/c", "y", "m").in_plot("a/p/q"),
+        ];
+        for (table, what) in [
+            (PLOT_OUTSIDE, "under `a/`"),
+            (PLOT_IS_SIGNAL, "clash with the signal `a/c`"),
+            (PLOT_UNITS, "one unit"),
+            (PLOT_NESTS, "nests with the plot"),
+        ] {
+            let err = SignalSet::new(table).validate().unwrap_err().to_string();
+            assert!(err.contains(what), "{err} should mention {what}");
+        }
+        const PLOT_OK: &[Signal] = &[
+            Signal::new("a/b", "x", "1").in_plot("a/p"),
+            Signal::new("a/c", "y", "1").in_plot("a/p"),
+        ];
+        assert!(SignalSet::new(PLOT_OK).validate().is_ok());
         // Sharing a prefix string without nesting is fine.
         const SIBLINGS: &[Signal] = &[Signal::new("a/b", "x", "1"), Signal::new("a/bc", "y", "1")];
         assert!(SignalSet::new(SIBLINGS).validate().is_ok());

@@ -1,17 +1,20 @@
 //! Which signals share one plot, and the Rerun component each plot's series are written to.
 //!
-//! Signals of one subsystem that share a unit share one plot (left and right track speeds
-//! together). Each plot is one component of the [`SIGNALS`](super::entities::SIGNALS) entity: a
-//! multi-instance `Float64` list with one instance per signal, named by a `SeriesLines` legend
-//! entry each. All plots in one entity means each sample row carries its two time indexes and
+//! Signals the signal table puts in one plot share it (left and right track speeds together);
+//! where the table names no plot, signals of one subsystem that share a unit do. Each plot is
+//! one component of the [`SIGNALS`](super::entities::SIGNALS) entity: a multi-instance
+//! `Float64` list with one instance per signal, named by a `SeriesLines` legend entry each. All plots in one entity means each sample row carries its two time indexes and
 //! its row id once, not once per plot or per signal. Those were most of a recording's bytes
 //! (value 8 bytes; row id 16, two times 16, list offset 4 for each entity of a row), so most of
 //! the writer's encoding and compression work: with one entity per plot (28 for a lap) a lap
 //! recorded at 50 Hz was 17.4 MB.
 //!
-//! A plot of one signal is named by the signal's own path (`vehicle/speed`, `fuel/rate`), and a
-//! profile keyed by that path is the entity `vehicle/speed/quasi`, which the plot's view also
-//! shows.
+//! A plot is named by what it holds: the signal table names each plot of several signals
+//! ([`Signal::in_plot`]: `tracks/torque` for the sprocket and brake torques of both tracks,
+//! `transmission/state` for range, strokes, ratios and stroke limit). A plot of one signal is
+//! named by the signal's own path (`vehicle/speed`, `fuel/rate`), and a profile keyed by that
+//! path is the entity `vehicle/speed/quasi`, which the plot's view also shows. The legend names
+//! each series by its signal's label and unit (`geometry::series_style`).
 
 use crate::record::{Signal, SignalSet};
 
@@ -35,8 +38,8 @@ pub(crate) struct Plot {
     /// Row index (in the signal set) of each signal of `signals`.
     pub rows: Vec<usize>,
     /// The component of the `signals` entity the plot's series are written to (and its name in
-    /// the viewer): the signal's own path for a plot of one, else a path derived from the
-    /// signals' paths (see [`plots`]).
+    /// the viewer): the plot name of its signals ([`Signal::in_plot`]), else the signal's own
+    /// path for a plot of one, else a path derived from the signals' paths (see [`plots`]).
     pub component: String,
 }
 
@@ -52,11 +55,13 @@ fn own_plot(s: &Signal) -> bool {
     OWN_PLOT.contains(&s.entity)
 }
 
-/// Groups the set into plots: one per (subsystem, unit), in order of first appearance; each
-/// signal in [`OWN_PLOT`] alone.
+/// Groups the set into plots, in order of first appearance: one per plot name
+/// ([`Signal::in_plot`]), which is also the plot's component name; then, of the signals without
+/// one, one plot per (subsystem, unit), each signal in [`OWN_PLOT`] alone.
 ///
-/// The component name of a plot of several signals is the signals' common leading path segments
-/// followed by one name, the first of these that is unused:
+/// A plot of one unnamed signal is named by the signal's path. The component name of a plot of
+/// several unnamed signals is the signals' common leading path segments followed by one name,
+/// the first of these that is unused:
 /// 1. the common word prefix or suffix of the remaining paths (`tracks/left/speed` and
 ///    `tracks/right/speed` give `tracks/speed`; `engine/torque_gross` and `engine/torque_net`
 ///    give `engine/torque`);
@@ -65,19 +70,26 @@ fn own_plot(s: &Signal) -> bool {
 ///    (`transmission/range_and_6_more`);
 /// 3. that name with `_plot` appended, as often as needed.
 ///
-/// "Unused" means neither equal to, nor a path prefix of, nor nested under any signal's path
-/// or an earlier plot's name, so a name means one thing: a plot's, a signal's, or (under a
-/// signal) a profile's.
+/// "Unused" means neither equal to, nor a path prefix of, nor nested under any signal's path,
+/// plot name or an earlier plot's derived name, so a name means one thing: a plot's, a
+/// signal's, or (under a signal) a profile's. The recorded signal sets name every plot of
+/// several signals, so these derived names are a fallback for tables that do not.
 pub(crate) fn plots(set: &SignalSet) -> Vec<Plot> {
     let mut plots: Vec<Plot> = Vec::new();
     for (row, s) in set.signals().iter().enumerate() {
-        let shared = if own_plot(s) {
-            None
-        } else {
-            plots.iter_mut().find(|p| {
-                p.group == s.group() && p.signals[0].unit == s.unit && !own_plot(&p.signals[0])
-            })
-        };
+        let shared = plots.iter_mut().find(|p| {
+            let first = &p.signals[0];
+            match s.plot {
+                Some(name) => first.plot == Some(name),
+                None => {
+                    first.plot.is_none()
+                        && !own_plot(s)
+                        && !own_plot(first)
+                        && p.group == s.group()
+                        && first.unit == s.unit
+                }
+            }
+        });
         match shared {
             Some(p) => {
                 p.signals.push(*s);
@@ -87,12 +99,18 @@ pub(crate) fn plots(set: &SignalSet) -> Vec<Plot> {
                 group: s.group(),
                 signals: vec![*s],
                 rows: vec![row],
-                component: String::new(),
+                component: s.plot.unwrap_or_default().to_owned(),
             }),
         }
     }
     let mut taken: Vec<String> = set.signals().iter().map(|s| s.entity.to_owned()).collect();
-    for p in &mut plots {
+    taken.extend(
+        set.signals()
+            .iter()
+            .filter_map(|s| s.plot)
+            .map(str::to_owned),
+    );
+    for p in plots.iter_mut().filter(|p| p.signals[0].plot.is_none()) {
         p.component = if p.signals.len() == 1 {
             p.signals[0].entity.to_owned()
         } else {
@@ -268,10 +286,88 @@ mod tests {
 }
 
 #[cfg(test)]
+mod named_tests {
+    use super::*;
+
+    #[test]
+    fn named_plots_take_their_signals_whatever_the_order() {
+        const S: &[Signal] = &[
+            Signal::new("tracks/left/torque", "left torque", "kN·m").in_plot("tracks/torque"),
+            Signal::new("tracks/moment", "moment", "kN·m"),
+            Signal::new("tracks/left/brake", "left brake", "kN·m").in_plot("tracks/torque"),
+            Signal::new("tracks/right/brake", "right brake", "kN·m").in_plot("tracks/torque"),
+            Signal::new("tracks/yaw", "yaw moment", "kN·m"),
+        ];
+        let p = plots(&SignalSet::new(S));
+        let shape: Vec<(&[usize], &str)> = p
+            .iter()
+            .map(|p| (p.rows.as_slice(), p.component.as_str()))
+            .collect();
+        // The unnamed torques of the same unit share a plot of their own, with a derived name.
+        assert_eq!(
+            shape,
+            vec![
+                (&[0, 2, 3][..], "tracks/torque"),
+                (&[1, 4][..], "tracks/moment_yaw"),
+            ]
+        );
+    }
+}
+
+#[cfg(test)]
 mod plant_tests {
     use super::*;
     use crate::record::synthetic::CircleRun;
     use crate::sim::signals::plant_signal_set;
+
+    /// The plant's plots, named by what they hold; a plot of one signal by the signal's path.
+    #[test]
+    fn plant_plots_are_named_by_what_they_hold() {
+        let set = plant_signal_set();
+        set.validate().unwrap();
+        let p = plots(&set);
+        let several: Vec<(&str, usize)> = p
+            .iter()
+            .filter(|p| p.signals.len() > 1)
+            .map(|p| (p.component.as_str(), p.signals.len()))
+            .collect();
+        assert_eq!(
+            several,
+            [
+                ("driver/controls", 3),
+                ("driver/lookahead", 2),
+                ("engine/speeds", 2),
+                ("engine/torque", 4),
+                ("transmission/state", 6),
+                ("transmission/pressure", 2),
+                ("tracks/speed", 2),
+                ("tracks/torque", 4),
+                ("tracks/force", 2),
+                ("resistance/forces", 4),
+                ("steering/turn_geometry", 2),
+                ("vehicle/angular_accel", 2),
+                ("vehicle/position", 2),
+            ]
+        );
+        for plot in &p {
+            if plot.signals.len() == 1 {
+                assert_eq!(plot.component, plot.signals[0].entity);
+            } else {
+                assert!(
+                    plot.signals
+                        .iter()
+                        .all(|s| s.plot == Some(plot.component.as_str())),
+                    "{} is named in the signal table",
+                    plot.component
+                );
+            }
+        }
+        assert_eq!(
+            p.len(),
+            28,
+            "the same 28 plots as before the plots were named"
+        );
+    }
 
     /// The recorded signal sets: every signal in exactly one plot, and every plot name a
     /// distinct path that no other plot name or foreign signal nests with.

@@ -12,7 +12,6 @@
 use std::collections::VecDeque;
 use std::sync::Arc;
 
-use ::rerun::blueprint::BlueprintActivation;
 use ::rerun::components::Scalar;
 use ::rerun::external::arrow::array::{Float64Array, ListArray};
 use ::rerun::external::arrow::buffer::OffsetBuffer;
@@ -25,7 +24,7 @@ use ::rerun::{
 use crossbeam::channel::{Receiver, Sender};
 
 use super::block::Block;
-use super::blueprint::blueprint;
+use super::blueprint::layout;
 use super::entities::*;
 use super::geometry::{
     heading_quaternion, log_driven_path, log_scene, log_temporal_styles, profile_style, rr_err,
@@ -131,9 +130,7 @@ fn write_statics(rec: &RecordingStream, cfg: &WriterConfig) -> Result<(), Record
     };
     log_scene(rec, &meta, cfg.exaggeration)?;
     log_temporal_styles(rec)?;
-    blueprint(&cfg.signals, &cfg.plots, s.open_on, s.live)
-        .send(rec, BlueprintActivation::default())
-        .map_err(rr_err)
+    layout(&cfg.signals, &cfg.plots, s.open_on, s.live).send(rec)
 }
 
 /// Course distance, m, to the `distance_cm` timeline's integer.
