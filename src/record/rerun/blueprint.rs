@@ -50,7 +50,7 @@ pub(crate) struct Layout {
 }
 
 /// The time axis every plot opens on: the whole timeline, this plot's own (not linked).
-pub(crate) fn whole_run_time_axis() -> TimeAxis {
+fn whole_run_time_axis() -> TimeAxis {
     TimeAxis::new()
         .with_link(LinkAxis::Independent)
         .with_view_range(TimeRange::EVERYTHING)
