@@ -5,11 +5,11 @@ use std::path::{Path, PathBuf};
 use super::{line_chart, plot_dir, Chart, LegendCorner, PlotError, Series};
 use crate::analysis::performance::{PerformanceReport, ACCEL_TARGET_KPH};
 
-/// Published level-road top speed of the M2A2 ODS, km/h: FM 3-22.1, as quoted in
-/// ../shared/reference/transmission-vehicle-engine.md section 2 (the calibration target).
+/// Published level-road top speed of the M2A2 ODS, km/h [@m2a2-top-speed] (the calibration
+/// target of [@cal-range3-end]).
 pub const PUBLISHED_TOP_SPEED_KPH: f64 = 61.0;
 /// The source paper's figure 5 reading: fuel rate at the minimum radius is about this multiple of
-/// the straight-ahead rate at the same speed (source-paper.md, figure 5 and its text).
+/// the straight-ahead rate at the same speed [@paper-fig5].
 pub const PAPER_FIG5_MIN_RADIUS_RATIO: f64 = 2.0;
 
 /// File names written into the plot folder, in the order [`write_performance_plots`] returns them.

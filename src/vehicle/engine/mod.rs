@@ -1,8 +1,9 @@
 //! The engine: Cummins VTA-903T (600 gross hp at 2600 rpm) on its command schedule.
 //!
-//! Sources: `shared/reference/transmission-vehicle-engine.md` (TVE) §3 (rating), §5.4
-//! (fan and accessories), §5.5 (torque curve, idle, BSFC targets, inertia), §5.6 (command
-//! schedule); the source paper: "The engine is modeled using lookup tables for torque and fuel
+//! Sources (docs/sources.md): the rating [@vta903-rating]; fan and accessories
+//! [@est-accessory-share]; torque curve [@est-full-load-curve], idle [@est-idle], BSFC targets
+//! [@est-bsfc-targets], inertia [@est-engine-inertia]; command schedule [@est-command-schedule];
+//! the source paper [@paper-command-schedule]: "The engine is modeled using lookup tables for torque and fuel
 //! consumption vs. speed when operating on the Command Schedule … enforced by the transmission
 //! controller in response to the driver throttle".
 //!

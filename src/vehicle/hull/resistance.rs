@@ -1,8 +1,8 @@
 //! Straight-line running resistances: rolling, grade and aerodynamic.
 //!
-//! Sources: `shared/reference/steering-course-driver.md` (SCD) §2.1 (rolling resistance, linear
-//! in speed, Bekker/Wong heavy-track form plus an external term), §2.2 (drag, CdA = 7 m²,
-//! ρ = 1.2 kg/m³) and §5 (defaults for a dry secondary road); the source paper: "A speed
+//! Sources (docs/sources.md): rolling resistance linear in speed, Bekker's heavy-track form plus an
+//! external term [@est-crr-law] [@bekker-running-gear]; drag, CdA = 7 m², ρ = 1.2 kg/m³
+//! [@est-cda] [@air-density] [@drv-aero-share]; the source paper [@paper-hull]: "A speed
 //! dependent rolling resistance coefficient C_RR is determined from a towing motion resistance
 //! test of the M2A2" (in percent, as eq. 8 uses it).
 //!

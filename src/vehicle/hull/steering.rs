@@ -1,9 +1,11 @@
 //! Modified Merritt skid steering: effective-tread kinematics, the forward shift of the centre of
 //! rotation, the turning-resistance moment, load transfer, sprocket forces and adhesion.
 //!
-//! Sources: the source paper's eq. 6–8; `shared/reference/steering-course-driver.md` (SCD) §0,
-//! §1.3 (shift, load transfer, the equivalence with Wong's form and the negative moment), §1.4
-//! (β), §1.5 (K1), §1.7 (sprocket forces, steering power), §1.8 (worked numbers), §5 (defaults).
+//! Sources (docs/sources.md): the source paper's eq. 6–8 [@paper-eq6] [@paper-eq7] [@paper-eq8];
+//! the shifted centre and load transfer [@wong-shifted-centre], the equivalence with Wong's form
+//! [@drv-k0-equivalence] and the negative moment [@drv-moment-clamp]; β [@drv-coulomb-beta]; K1
+//! [@drv-k1-normalised]; sprocket forces [@wong-sprocket-forces] and steering power
+//! [@drv-regen-steer-power]; worked numbers [@drv-worked-turns].
 //!
 //! # Equations
 //!

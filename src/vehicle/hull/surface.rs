@@ -1,14 +1,14 @@
 //! Ground surfaces: the friction coefficients the Merritt steering and the adhesion check use,
 //! and the surface's offset on the rolling-resistance law.
 //!
-//! Source: `shared/reference/steering-course-driver.md` (SCD) table 1.6 (typical engineering
-//! values for rubber-padded steel track, estimates) and §5 (μ = 0.6 on a dry secondary road).
+//! Source: typical engineering values for rubber-padded steel track, estimates
+//! [@est-surface-coefficients] (μ = 0.6 on a dry secondary road).
 
 use serde::Deserialize;
 
 use crate::validate::{Checker, SpecError};
 
-/// Largest friction coefficient accepted. No track–ground pair in SCD table 1.6 exceeds 1.0;
+/// Largest friction coefficient accepted. No track–ground band of [@est-surface-coefficients] exceeds 1.0;
 /// 1.5 leaves room for calibration while catching typos such as `6` for `0.6`.
 pub const MU_MAX: f64 = 1.5;
 
