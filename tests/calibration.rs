@@ -37,10 +37,10 @@ fn the_calibration_still_fits_table1_speeds_and_fuel() {
     let m = QuasiModel::for_targets(&v, &surface, &course, &targets, 2).unwrap();
     let t = quasi_table(&m, &course, &targets, Start::Standing).unwrap();
     let e = summary(&t.rows, &paper);
-    // fitted columns: the 2 % on both average speeds is met
+    // fitted columns: the 2 % target on both average speeds is met
     assert!(e.no_steer_speed_max_pct < 2.0, "{e:?}");
     assert!(e.steer_speed_max_pct < 2.0, "{e:?}");
-    // fitted W/O-steer fuel: 4.4 % at the fit, above the 3 %; guard against regressions
+    // fitted W/O-steer fuel: 4.4 % at the fit, above the 3 % target; guard against regressions
     assert!(e.no_steer_fuel_max_pct < 5.0, "{e:?}");
     let fuel = tracksim::calib::fit::column_errors(&t.rows, &paper, Column::NoSteerFuel);
     let rms = (fuel.iter().map(|x| x * x).sum::<f64>() / fuel.len() as f64).sqrt();

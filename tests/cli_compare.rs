@@ -1,5 +1,5 @@
 //! `tracksim quasi` and `tracksim compare` from the command line: the JSON contract of the
-//! issue, the recording with every lap, the plots, and clear errors.
+//! contract, the recording with every lap, the plots, and clear errors.
 
 use std::process::Command;
 
@@ -128,7 +128,7 @@ fn bad_speeds_and_folders_are_named() {
 
 #[test]
 fn the_calibrated_set_keeps_every_dynamic_lap_within_10_pct_of_the_quasi_lap() {
-    // The issue's criterion, on the set calibrated against Table 1 with its own driver file.
+    // The 10 % criterion, on the set calibrated against Table 1 with its own driver file.
     // Before the speed loop's derivative was filtered, 45 km/h was +12.3 % (throttle/brake
     // chatter on the descents); with the embedded driver file 40 km/h was +14.8 %.
     let v = json(&[

@@ -8,7 +8,7 @@ use tracksim::course::design::{report, CLOSURE_TOL_M};
 use tracksim::course::{Course, CourseError, Direction};
 use tracksim::units::G;
 
-/// Lateral acceleration of the reference lap, steering-course-driver.md 3.4: 0.30 g.
+/// Lateral acceleration of the reference lap: 0.30 g [@est-reference-turn-accel].
 const REFERENCE_LATERAL_ACCEL_G: f64 = 0.30;
 
 /// A value of the Munson file's `[calibration]` table (the scales `tracksim calibrate` fitted
@@ -81,7 +81,7 @@ fn munson_has_twelve_turns_none_slower_than_about_40_kph() {
     let c = Course::builtin("munson").expect("builds");
     let st = c.stats();
     assert_eq!(st.turn_count(), 12, "{:#?}", st.turns);
-    // Design radii from 40 m: sqrt(0.3 g R) >= 39 km/h (brief: R ~ 40-45 m for ~40 km/h); the
+    // Design radii from 40 m: sqrt(0.3 g R) >= 39 km/h ([@est-munson-radii]: R ~ 40-45 m for ~40 km/h); the
     // calibration scales every radius by radius_scale.
     let scale = munson_calibration("radius_scale");
     assert!(
@@ -115,7 +115,7 @@ fn munson_is_driven_clockwise_with_gradients_and_does_not_cross_itself() {
     assert_eq!(c.direction(), Direction::Cw);
     assert!((c.stats().total_turning_rad + TAU).abs() < 1e-9);
     let st = c.stats();
-    // The note's harmonics (+-1.7 %) plus the 4.71 % hill, and the elevation, all times the
+    // The profile's harmonics (+-1.7 %, [@est-munson-elevation]) plus the 4.71 % hill, and the elevation, all times the
     // calibrated grade_scale.
     let k = munson_calibration("grade_scale");
     assert!(

@@ -20,7 +20,7 @@ const ORIGIN_LON_DEG: f64 = -76.13;
 const BASE_ELEVATION_M: f64 = 10.0;
 /// Cruise speed of the synthetic drive, m/s (40 km/h).
 const CRUISE_MPS: f64 = 40.0 / 3.6;
-/// Lateral acceleration limit of the synthetic drive in turns (steering-course-driver.md 3.4).
+/// Lateral acceleration limit of the synthetic drive in turns [@est-reference-turn-accel].
 const LATERAL_ACCEL_G: f64 = 0.3;
 /// Fix interval of the dense tracks, s.
 const FIX_INTERVAL_S: f64 = 1.0;
@@ -76,7 +76,7 @@ impl Kind {
 /// The Munson stand-in as designed: `courses/munson.toml` without its `[calibration]` table (the
 /// scales fitted to Table 1 tighten the turns to 25 m and steepen the hill to 20 %). The GPS
 /// tracks are made from, and checked against, the design: they test the importer on the
-/// note's geometry, which the smoothing bands below were measured on.
+/// designed geometry, which the smoothing bands below were measured on.
 fn design_munson() -> Course {
     let text = std::fs::read_to_string("courses/munson.toml").expect("courses/munson.toml");
     let mut spec: toml::Table = toml::from_str(&text).expect("courses/munson.toml parses");

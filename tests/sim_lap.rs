@@ -22,7 +22,7 @@ fn munson_laps_complete_at_every_target_from_15_to_50_kph() {
             "{kph} km/h: max {}",
             r.cross_track_max_m
         );
-        // the limits: RMS at most 0.3 m, maximum at most 1.0 m (above)
+        // the limits: RMS at most 0.3 m, maximum at most 1.0 m (above)
         assert!(
             r.cross_track_rms_m <= 0.3,
             "{kph} km/h: RMS {}",

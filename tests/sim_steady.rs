@@ -32,7 +32,7 @@ fn steady_straight_fuel_matches_the_dynamic_model_at_steady_speed() {
 
 #[test]
 fn level_top_speed_lies_between_61_and_63_kph() {
-    // The range-3 sweep end is calibrated to FM 3-22.1's 61 km/h, so this is a consistency check
+    // The range-3 sweep end is calibrated to FM 3-22.1's 61 km/h [@cal-range3-end], so this is a consistency check
     // of the steady solver with that calibration, not an independent validation.
     let v = Vehicle::bradley().unwrap();
     let s = v.surface("dry_paved").unwrap();
@@ -50,7 +50,7 @@ fn level_top_speed_lies_between_61_and_63_kph() {
 
 #[test]
 fn climbs_a_60_percent_grade() {
-    // FM 3-22.1: 60 % gradeability. Out of sample: nothing was fitted to it.
+    // FM 3-22.1: 60 % gradeability [@m2a2-gradient]. Out of sample: nothing was fitted to it.
     let v = Vehicle::bradley().unwrap();
     let s = v.surface("dry_paved").unwrap();
     let p = steady_point(&v, 5.0 / 3.6, 0.60, f64::INFINITY, &s);

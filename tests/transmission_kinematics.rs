@@ -1,6 +1,6 @@
 //! Kinematic checks of the HMPT500-3 network: Willis equations, the exact averager, rank of the
 //! paper's 22-unknown system in every range, synchronous shifts, steering, pivot, and the reduced
-//! straight-line relations of transmission-vehicle-engine.md section 5.2.
+//! straight-line relations [@drv-reduced-model].
 
 mod common;
 
@@ -135,7 +135,7 @@ fn range_ends_are_near_the_public_estimates_and_contiguous() {
         let g = t.sprocket_ratio(r, [e, e]).unwrap();
         0.5 * (g[0] + g[1]) * W_RATED * r_s * 3.6
     };
-    // TVE 5.2 at 2600 rpm for the gear train's full sweeps (range 3 to e = +1, the kinematic
+    // [@est-range-speeds] at 2600 rpm for the gear train's full sweeps (range 3 to e = +1, the kinematic
     // 66 km/h); the spec ends range 3's sweep earlier (calibrated to the 61 km/h top speed).
     let targets = [11.0, 27.0, 66.0];
     for (i, &r) in t.forward.iter().enumerate() {
@@ -159,7 +159,7 @@ fn range_ends_are_near_the_public_estimates_and_contiguous() {
 
 #[test]
 fn steering_speed_difference_is_the_same_in_every_range() {
-    // TOPO: dV = 2 d g_s w_e r / ((1 + k) FD), independent of range: 2.2 km/h per 0.1 of d.
+    // [@drv-steer-speed-difference]: dV = 2 d g_s w_e r / ((1 + k) FD), independent of range: 2.2 km/h per 0.1 of d.
     let (f, t) = bradley();
     let r_s = f.running_gear.sprocket_radius_m;
     let g_s = 37.0 / 74.0;
@@ -192,7 +192,7 @@ fn pivot_steer_gives_equal_and_opposite_sprocket_speeds() {
 
 #[test]
 fn the_network_reproduces_the_reduced_straight_line_relations() {
-    // TVE 5.2: per side w_o = (g_s w_m + k w_r)/(1 + k), w_r = a_r w_e + b_r w_m, with the
+    // [@drv-reduced-model]: per side w_o = (g_s w_m + k w_r)/(1 + k), w_r = a_r w_e + b_r w_m, with the
     // closed-form a_r, b_r from the range-end ratios s_i.
     let (_, t) = bradley();
     let fd = t.final_drive_ratio;
@@ -234,7 +234,7 @@ fn the_network_reproduces_the_reduced_straight_line_relations() {
             assert!((out - model.output_ratio(i, e[0])).abs() < 1e-12);
         }
     }
-    // The TVE 5.2 table (a2 = -b2 = 0.4308, a3 = 1.0542, b3 = 0.1927) was for exact 11/27/66 km/h
+    // The table of [@drv-reduced-model] (a2 = -b2 = 0.4308, a3 = 1.0542, b3 = 0.1927) was for exact 11/27/66 km/h
     // ends; integer teeth move them by under 0.5 %.
     let (a2, b2) = model.ring_coefficients(1);
     let (a3, b3) = model.ring_coefficients(2);

@@ -99,7 +99,7 @@ fn no_torque_bias_the_split_comes_from_the_load() {
 
 #[test]
 fn efficiencies_fall_in_the_estimated_bands() {
-    // TVE 5.4: range 1 overall 0.72-0.80; ranges 2 and 3 0.84-0.90 peaking near e = 0.
+    // [@est-transmission-efficiency]: range 1 overall 0.72-0.80; ranges 2 and 3 0.84-0.90 peaking near e = 0.
     // The HSU coefficients were set from the HSU band (0.80-0.85), so these overall figures are
     // an out-of-sample check of the loss model, with 2 points of slack either way.
     let (f, t) = bradley();

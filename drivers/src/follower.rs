@@ -2,7 +2,8 @@
 //! acting only through throttle, brake and yoke.
 //!
 //! **Lateral.** A yaw-rate command from path-curvature feed-forward plus a Stanley-type
-//! correction of heading and cross-track error (steering-course-driver.md 4.3, skid-steer form):
+//! correction of heading and cross-track error ([@stanley-law], in a skid-steer form: a yaw-rate
+//! command instead of a steering angle):
 //!
 //! ```text
 //! Omega_cmd = V kappa_path(s + V t_p) - (psi_e + atan(k_e e / (|V| + v_s))) / tau_h
@@ -20,7 +21,7 @@
 //! ```
 //!
 //! a damped oscillator with `wn = sqrt(k / tau_h)` and `zeta = 1 / (2 sqrt(k tau_h))`, nearly
-//! independent of speed (the Stanley property). The driver file chooses `k_e tau_h = 1`
+//! independent of speed (the Stanley property, [@drv-stanley-dynamics]). The driver file chooses `k_e tau_h = 1`
 //! (`zeta = 0.5`) and `wn = 2 rad/s`; the feed-forward preview time stands for the
 //! yoke-to-yaw-rate lag (measured on Munson laps, see drivers/pid-follower.toml).
 //!

@@ -1,10 +1,10 @@
 //! The logistic "S" function and its first derivative, which shape the scripted steering input
-//! (source paper: "The steer command input rate is a differential HSU actuation stroke scaled by
+//! (source paper [@paper-logistic]: "The steer command input rate is a differential HSU actuation stroke scaled by
 //! the first derivative of the Logistics Function").
 //!
 //! `S(t) = 1 / (1 + exp(-k (t - t0)))`, `dS/dt = k S (1 - S)`: peak slope `k/4` at `t0`,
 //! 10-90 % rise time `2 ln 9 / k`. For a ramp of height `du` with a largest rate `r_max`,
-//! `k = 4 r_max / |du|` (steering-course-driver.md section 4.6).
+//! `k = 4 r_max / |du|` [@drv-logistic].
 
 /// `S(x)` for `x = k (t - t0)`.
 pub fn logistic(x: f64) -> f64 {

@@ -9,7 +9,8 @@
 //!
 //! discretised by backward Euler (`D_k = (Tf D_{k-1} - (y_k - y_{k-1})) / (Tf + dt)`), which
 //! limits the derivative's high-frequency gain to `Kd / Tf = N Kp` (Åström & Hägglund, *PID
-//! Controllers: Theory, Design and Tuning*, 2nd ed. 1995, section 3.3, N typically 8-20). An
+//! Controllers: Theory, Design and Tuning*, 2nd ed. 1995, section 3.3, N typically 8-20,
+//! [@derivative-filter]). An
 //! unfiltered backward difference has gain `Kd / dt` at the controller's Nyquist frequency: with
 //! a 100 Hz driver and an instantaneous brake that was `Td / dt` = 38 times Kp on the speed loop at 45 km/h,
 //! and the loop chattered between full throttle and brake at 50 Hz on descents. Anti-windup by
@@ -17,7 +18,7 @@
 //! direction the error pushes it.
 
 /// The derivative filter's `N = Td / Tf`: the high-frequency gain of the D term is `N Kp`. 10 is
-/// the middle of the textbook range 8-20 (Åström & Hägglund 1995, section 3.3).
+/// the middle of the textbook range 8-20 [@derivative-filter].
 pub const DERIVATIVE_FILTER_N: f64 = 10.0;
 
 /// PID gains in parallel form.
@@ -34,8 +35,8 @@ pub struct PidGains {
 impl PidGains {
     /// The Pessen integral rule from the ultimate gain `ku` and period `tu` (s):
     /// `Kp = 0.7 Ku`, `Ti = 0.4 Tu`, `Td = 0.15 Tu`, so `Ki = 1.75 Ku / Tu` and
-    /// `Kd = 0.105 Ku Tu` (D. W. Pessen 1994; constants as tabulated in steering-course-driver.md
-    /// section 4.4, with the corrected `Kd`).
+    /// `Kd = 0.105 Ku Tu` (D. W. Pessen 1994, [@pessen-rule]; `Kd = Kp Td`, which two of the
+    /// public tabulations get wrong).
     pub fn pessen(ku: f64, tu: f64) -> Self {
         Self {
             kp: 0.7 * ku,
@@ -45,7 +46,7 @@ impl PidGains {
     }
 
     /// The "some overshoot" rule, a gentler fallback: `Kp = 0.33 Ku`, `Ti = 0.5 Tu`,
-    /// `Td = 0.33 Tu`.
+    /// `Td = 0.33 Tu` [@zn-overshoot-rules].
     pub fn some_overshoot(ku: f64, tu: f64) -> Self {
         Self {
             kp: 0.33 * ku,
@@ -56,10 +57,11 @@ impl PidGains {
 }
 
 /// Which Ziegler-Nichols-family rule turns a measured ultimate gain and period into PID gains
-/// (steering-course-driver.md section 4.4).
+/// ([@pessen-rule], [@zn-overshoot-rules]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum TuningRule {
-    /// Pessen integral rule: `Kp 0.7 Ku`, `Ti 0.4 Tu`, `Td 0.15 Tu` (the source paper's choice).
+    /// Pessen integral rule: `Kp 0.7 Ku`, `Ti 0.4 Tu`, `Td 0.15 Tu` (the source paper's choice,
+    /// [@paper-pessen]).
     Pessen,
     /// "Some overshoot": `Kp 0.33 Ku`, `Ti 0.5 Tu`, `Td 0.33 Tu`.
     SomeOvershoot,

@@ -1,4 +1,4 @@
-//! The source paper's scripted maneuver (Model outputs section): accelerate from rest to a set
+//! The source paper's scripted maneuver (Model outputs section, [@paper-maneuver]): accelerate from rest to a set
 //! speed, enter steer at a rate shaped by the first derivative of the logistic function until the
 //! set radius is achieved, hold it while keeping the speed, exit, continue straight.
 //!

@@ -17,7 +17,7 @@ pub fn bradley() -> (TransmissionFile, Transmission) {
         .clone()
 }
 
-/// Rated engine speed of the Bradley, rad/s (600 hp at 2600 rpm, FM 3-22.1).
+/// Rated engine speed of the Bradley, rad/s (600 hp at 2600 rpm, [@vta903-rating]).
 pub const W_RATED: f64 = 2600.0 * std::f64::consts::PI / 30.0;
 
 /// Runs the `tracksim` binary of this build with `args` and collects its output.

@@ -99,7 +99,7 @@ pub fn write_driver_file(
         s,
         "# Speed loop: PID on speed error to throttle (>= 0) or brake (< 0). Gains come from the\n\
          # schedule's Ku and Tu, linearly interpolated at the lap's target speed, by `rule`\n\
-         # (steering-course-driver.md section 4.4); outside the schedule a lap runs the relay itself.\n\
+         # [@pessen-rule] [@zn-overshoot-rules]; outside the schedule a lap runs the relay itself.\n\
          [speed_loop]\n\
          rule = \"{}\" # chosen with `tracksim tune --rule`",
         rule.name()
@@ -110,7 +110,7 @@ pub fn write_driver_file(
             "\n[[speed_loop.schedule]]\n\
              # measured: relay test at {kph} km/h, relay +-{RELAY_AMPLITUDE} throttle about the bias that\n\
              # held the speed after {SETTLE_S} s of PI settling; Tu is the mean period of {MEASURED_CYCLES} cycles\n\
-             # after {WARMUP_CYCLES} warm-up cycles, Ku = 4 h / (pi a); the least Ku (with its Tu) and the longest Tu of grades {grades} %\n\
+             # after {WARMUP_CYCLES} warm-up cycles, Ku = 4 h / (pi a) [@cal-speed-loop] [@relay-feedback]; the least Ku (with its Tu) and the longest Tu of grades {grades} %\n\
              speed_kph = {kph:?} # set point of the relay test\n\
              ku = {ku:?} # measured: relay test, Ku={ku:.4} throttle per m/s\n\
              tu = {tu:?} # measured: relay test, Tu={tu:.3} s of the least-Ku test (derivative time)\n\
