@@ -1,6 +1,6 @@
 //! A full Munson lap at 30 km/h with the PID path follower (speed-loop gains from the driver
 //! file's schedule), without recording and with the Rerun file recorder at the default rate
-//! (all plots as components of one `signals` entity). Issue target: at least 5,000x real time;
+//! (all plots as components of one `signals` entity). Target: at least 5,000x real time;
 //! recording adds at most 50 %.
 //!
 //! Besides criterion's two timings, the bench prints the recording overhead from paired runs:
@@ -71,7 +71,7 @@ fn paired_overhead(v: &Vehicle, course: &Course, opts: &LapOptions, path: &Path)
     let pct = |r: f64| (r - 1.0) * 100.0;
     eprintln!(
         "recording overhead, {OVERHEAD_PAIRS} ABBA pairs: median {:+.0} % (quartiles {:+.0} % to {:+.0} %; \
-         range {:+.0} % to {:+.0} %); issue limit +50 %",
+         range {:+.0} % to {:+.0} %); target +50 %",
         pct(quantile(&ratios, 0.5)),
         pct(quantile(&ratios, 0.25)),
         pct(quantile(&ratios, 0.75)),

@@ -1,5 +1,5 @@
 //! One simulation step without recording: plant evaluation (engine, controller, transmission with
-//! losses, Merritt, two drivetrain solves) plus the Adams-Bashforth update. Issue target: 250 ns
+//! losses, Merritt, two drivetrain solves) plus the Adams-Bashforth update. Target: 250 ns
 //! or less (4,000x real time at a 1 ms step).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};

@@ -1,5 +1,5 @@
 //! One transmission evaluation: speeds from the per-range map plus the torque solve and the
-//! component losses, as the step loop calls it. Issue target: under 100 ns.
+//! component losses, as the step loop calls it. Target: under 100 ns.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use tracksim::vehicle::transmission::LossMode;

@@ -263,6 +263,30 @@ fn nothing_in_the_repository_points_outside_it() {
 }
 
 #[test]
+fn provenance_cites_tags_not_the_abbreviations_of_outside_notes() {
+    // The notes the data were first gathered in were cited by three-letter and four-letter
+    // abbreviations with section numbers; a citation must now be a tag, so those abbreviations
+    // must not come back.
+    let words = [
+        ["T", "VE"].concat(),
+        ["S", "CD"].concat(),
+        ["TO", "PO"].concat(),
+    ];
+    let mut problems = Vec::new();
+    for (path, text) in repository_files() {
+        for (i, line) in text.lines().enumerate() {
+            let hit = line
+                .split(|c: char| !c.is_ascii_alphanumeric())
+                .any(|w| words.iter().any(|x| w == x));
+            if hit {
+                problems.push(format!("{}:{}: {}", path.display(), i + 1, line.trim()));
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
 fn the_scanner_finds_usages_and_rejects_bad_names() {
     let open = tag_open();
     let text = format!("x = 1 # {open}est-a] and {open}paper]\n\n{open}Bad Name] {open}open");

@@ -7,7 +7,7 @@
 //! column (a per-time, a per-distance and a speed-proportional term: the three shapes the
 //! column's U needs; with two the fit stayed 6.6 % off).
 //! The with-steering fuel column and the steering delta are then *predictions*: the report
-//! gives their errors against Table 1, and the level top speed (61 km/h, FM 3-22.1) is kept as
+//! gives their errors against Table 1, and the level top speed (61 km/h, FM 3-22.1 [@m2a2-top-speed]) is kept as
 //! an out-of-sample check on the vehicle.
 
 pub mod diagnose;

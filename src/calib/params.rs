@@ -30,7 +30,7 @@ pub struct Param {
 }
 
 /// The parameters, the fewest that the three groups of published figures need (the
-/// issue's calibration plan): the course's grades and turn radii against Table 1's two
+/// calibration plan): the course's grades and turn radii against Table 1's two
 /// average-speed columns, and the accessory load and running-gear losses against the
 /// without-steering fuel column. Everything else in Table 1 is a prediction.
 pub const GRADE_SCALE: Param = Param {

@@ -236,7 +236,7 @@ fn markdown(r: &CalibrationReport) -> String {
     }
     let e = &r.errors;
     s.push_str(&format!(
-        "\nFitted columns: W/O-steer speed max error {:.2} %, with-steer speed {:.2} %, W/O-steer fuel {:.2} % (issue limits 2 %, 2 %, 3 %).\n\
+        "\nFitted columns: W/O-steer speed max error {:.2} %, with-steer speed {:.2} %, W/O-steer fuel {:.2} % (targets 2 %, 2 %, 3 %).\n\
          Predictions: with-steer fuel max error {:.2} % (limit 5 %), steering delta max error {:.2} points (limit 2).\n\
          Out-of-sample vehicle check: level top speed on dry paved road {:.1} km/h (FM 3-22.1: 61 km/h, limit ±3).\n\
          {} model evaluations in {:.1} s.\n",

@@ -17,7 +17,7 @@ use super::segments::{expand, seg_label, SpecFile};
 use crate::validate::{parse_toml, Checker, SpecError};
 use std::f64::consts::TAU;
 
-/// A designed loop must close to within this, m (the issue asks for closure below 1 cm).
+/// A designed loop must close to within this, m (closure below 1 cm).
 pub const CLOSURE_TOL_M: f64 = 0.01;
 
 /// A designed loop's total heading change must be a whole number of turns to within this, rad.

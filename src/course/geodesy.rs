@@ -20,9 +20,9 @@
 //! distance; the tangent plane itself departs from the ellipsoid by `d^2 / (2 R)` (8 cm at
 //! 1 km), which is why the course takes its elevation from the geodetic height, not from `u`.
 
-/// WGS-84 semi-major axis, m.
+/// WGS-84 semi-major axis, m [@wgs84].
 pub const WGS84_A_M: f64 = 6_378_137.0;
-/// WGS-84 flattening.
+/// WGS-84 flattening [@wgs84].
 pub const WGS84_F: f64 = 1.0 / 298.257_223_563;
 
 /// First eccentricity squared.

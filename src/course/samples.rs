@@ -4,7 +4,7 @@ use drivers::path::wrap_angle;
 use std::f64::consts::PI;
 
 /// Target spacing of the stored samples, m. The paper evaluates curvature and grade "at a 1M
-/// increment along the course" (source-paper.md, Munson paragraph); the actual spacing is
+/// increment along the course" ([@paper-munson]); the actual spacing is
 /// `length / ceil(length / 1 m)`, the nearest value not above 1 m that divides the length
 /// evenly, so both ends (and a loop's seam) fall on a sample.
 pub const SAMPLE_SPACING_M: f64 = 1.0;

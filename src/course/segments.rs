@@ -177,7 +177,7 @@ pub(crate) struct ElevationSpec {
 }
 
 /// Largest |grade| a segment may declare, percent: far past any vehicle course (the Yuma hill
-/// courses reach 35 %, steering-course-driver.md 3.1), so only typing errors trip it.
+/// courses reach 35 % [@yuma-course-grades]), so only typing errors trip it.
 pub const MAX_GRADE_PCT: f64 = 100.0;
 
 /// Smallest radius a designed arc may have, m: the course-wide limit (a pivot turn is a

@@ -12,8 +12,8 @@
 //! ```
 //!
 //! where `f(u_i)` interpolates the grid linearly. The second term is `lambda * integral(f''^2)`,
-//! so this is the cubic smoothing spline (Reinsch 1967; Whittaker 1923; Eilers, "A perfect
-//! smoother", Anal. Chem. 75, 2003) on a grid: between sparse points it interpolates with cubics,
+//! so this is the cubic smoothing spline (Reinsch 1967 [@reinsch-1967]; Whittaker 1923; Eilers,
+//! "A perfect smoother", Anal. Chem. 75, 2003 [@eilers-2003]) on a grid: between sparse points it interpolates with cubics,
 //! and on dense noisy points it low-passes. The normal equations are pentadiagonal, symmetric and
 //! positive definite, solved by a banded LDL^T in O(n). Weights are each point's share of chord
 //! length, `w_i = (u_{i+1} - u_{i-1}) / 2`, so the data term approximates `integral((v-f)^2 du)`
@@ -52,7 +52,7 @@ pub const GRID_STEP_M: f64 = 0.5;
 pub const CURVATURE_NOISE_TARGET_PER_M: f64 = 0.002;
 
 /// Target standard deviation of the grade noise left after smoothing (0.3 %): a tenth of the
-/// 3 % slopes of the APG Perryman courses (steering-course-driver.md 3.1), small against the
+/// 3 % slopes of the APG Perryman courses [@apg-course-slopes], small against the
 /// grade steps that change a tracked vehicle's speed.
 pub const GRADE_NOISE_TARGET: f64 = 0.003;
 

@@ -87,8 +87,8 @@ impl CircleRun {
         SignalSet::new(DEMO_SIGNALS)
     }
 
-    /// A Bradley-sized footprint: 6.55 m x 3.60 m x 2.98 m (M2A2, Wikipedia figures quoted in
-    /// `reference/transmission-vehicle-engine.md`, geometry table).
+    /// A Bradley-sized footprint: 6.55 m x 3.60 m x 2.98 m (M2A2, Wikipedia figures,
+    /// [@m2a2-height]).
     pub fn footprint() -> Footprint {
         Footprint {
             length_m: 6.55,

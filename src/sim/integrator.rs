@@ -1,4 +1,4 @@
-//! The explicit three-step Adams-Bashforth method (source paper, "The integrated ... equations
+//! The explicit three-step Adams-Bashforth method [@adams-bashforth-3] (source paper [@paper-ab3], "The integrated ... equations
 //! are solved simultaneously ... An explicit three step Adams-Bashforth integrator").
 //!
 //! `y_{n+1} = y_n + dt (23 f_n - 16 f_{n-1} + 5 f_{n-2}) / 12`, third order. It needs two past

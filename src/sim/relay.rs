@@ -1,5 +1,5 @@
 //! Measuring the speed loop's ultimate gain and period by relay feedback (Astrom and Hagglund,
-//! 1984), for the Pessen integral rule.
+//! 1984, [@relay-feedback]), for the Pessen integral rule [@pessen-rule].
 //!
 //! A relay of amplitude `h` around a bias throttle `u0` makes the speed oscillate with amplitude
 //! `a` at the ultimate period `Tu`; the describing function of an ideal relay gives the ultimate

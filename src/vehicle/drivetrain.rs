@@ -1,5 +1,5 @@
-//! The drivetrain and hull accelerations, solved simultaneously (source paper eq. 4-5 joined to
-//! the planar hull).
+//! The drivetrain and hull accelerations, solved simultaneously (source paper eq. 4-5
+//! [@paper-eq4-5] joined to the planar hull).
 //!
 //! The HMPT500-3 ties each sprocket to the engine through a stroke-set ratio, `S_i = G_i w_E`
 //! (eq. 5), and the Merritt kinematics tie the hull to the sprockets, `V = r (S_L + S_R)/2` and

@@ -85,7 +85,7 @@ mod tests {
         let p = PlantPartsSpec::embedded_default().unwrap();
         assert_eq!(p.resistance.surface, "secondary_road");
         let s = p.default_surface().unwrap();
-        assert_eq!(s.mu_lateral, 0.6); // SCD §5 default μ
+        assert_eq!(s.mu_lateral, 0.6); // [@est-surface-coefficients] default μ
         for name in ["dry_paved", "secondary_road", "hard_dirt", "grass"] {
             assert!(p.surfaces.contains_key(name), "{name}");
         }

@@ -5,7 +5,7 @@
 //! The schedule is a table of target speed -> ultimate gain `Ku`, ultimate period `Tu` and bias
 //! throttle, measured by relay feedback (`tracksim tune`, [`crate::sim::relay::relay_speed_loop`]), plus
 //! the name of the Ziegler-Nichols-family rule that turns them into PID gains
-//! (steering-course-driver.md section 4.4). A lap linearly interpolates the schedule at its target
+//! ([@pessen-rule], [@zn-overshoot-rules]). A lap linearly interpolates the schedule at its target
 //! speed; outside the table's range the lap measures the loop by relay itself.
 
 use std::path::Path;

@@ -11,15 +11,15 @@
 //!
 //! Torques are about the crankshaft at speed `ω` (rad/s), `n` = the same speed in rpm.
 //!
-//! * **Friction (motoring) torque** (Chen–Flynn-like, estimate): `T_fric(n) = f0 + f2·n²`.
-//! * **Full-load brake torque** `T_full(n)`: the TVE §5.5 table, linear between breakpoints, end
+//! * **Friction (motoring) torque** (Chen–Flynn-like, estimate [@est-engine-friction]): `T_fric(n) = f0 + f2·n²`.
+//! * **Full-load brake torque** `T_full(n)`: the [@est-full-load-curve] table, linear between breakpoints, end
 //!   value held below the first breakpoint. The table ends at high idle with `T_full = 0`
 //!   (governor droop 2600 → 2850 rpm).
 //! * **Fuelling is expressed as indicated torque** `T_ind ≥ 0` (what the burnt fuel produces
 //!   before friction). The full-load fuelling is `T_ind,full(n) = T_full(n) + T_fric(n)`; past high
 //!   idle the governor's droop line (the table's last segment, in indicated torque) is continued
 //!   until the fuelling reaches zero at the *fuel-cut speed*; below `stall_rpm` there is no fuel.
-//! * **Throttle.** The throttle `θ ∈ [0, 1]` sets the scheduled speed `n_cmd(θ)` (TVE §5.6) and a
+//! * **Throttle.** The throttle `θ ∈ [0, 1]` sets the scheduled speed `n_cmd(θ)` ([@est-command-schedule]) and a
 //!   fuelling `T_ind,sched(θ) = φ(θ)·T_ind,full(n_cmd(θ))`, with `φ` the schedule's
 //!   `fuelling_fraction` table. The transmission controller holds `n = n_cmd`, where the engine
 //!   delivers the scheduled brake torque `T_sched(θ) = T_ind,sched(θ) − T_fric(n_cmd)`. With
@@ -30,7 +30,7 @@
 //!   full fuel at `n ≤ n_idle − Δn_idle`, none at `n_idle`, so the engine holds just below idle
 //!   against its friction, fan and accessories.
 //! * **Stall**: below `stall_rpm` nothing fires (`T_ind = 0`), a deliberate step: reaching it
-//!   ends a run (DESIGN: engine stall is a diagnosed failure, not a state to integrate through).
+//!   ends a run (an engine stall is a diagnosed failure, not a state to integrate through).
 //! * **Fuelling at actual speed**: `T_ind = min(T_ind,full(n), max(T_ind,sched(θ), T_ind,idle(n)))`.
 //!   Brake (gross) torque `T_gross = T_ind − T_fric`: positive when fuelled above friction,
 //!   `−T_fric` when the fuel is cut (the engine is motored and absorbs its friction).
@@ -38,13 +38,13 @@
 //!   accessory power `P_acc`, `T_acc = P_acc/max(ω, ω_idle)` (constant torque below idle, so it
 //!   does not diverge as the engine slows). Net torque to the transmission
 //!   `T_net = T_gross − T_fan − T_acc`.
-//! * **Fuel** (Willans-type, estimate): indicated efficiency
+//! * **Fuel** (Willans-type, estimate [@est-indicated-efficiency]): indicated efficiency
 //!   `η_ind(n) = η_peak − c·((n − n_best)/Δn)²`; fuel power `P_fuel = T_ind·ω/η_ind(n)`; mass rate
 //!   `ṁ = P_fuel/LHV`; volume rate `ṁ/ρ_fuel`.
 //!
 //! ## Why the `min` is taken on indicated torque
 //!
-//! The brief's form `T_gross = min(T_sched(θ), T_full(n))` with "fuelled while `T_gross > 0`,
+//! The simpler form `T_gross = min(T_sched(θ), T_full(n))` with "fuelled while `T_gross > 0`,
 //! motored (`−T_fric`) at zero" makes the net torque jump by `T_fric` (~160–270 N·m) whenever the
 //! brake torque reaches zero (closed throttle, high idle, the idle set point). Fuelling expressed
 //! as indicated torque reaches zero continuously instead, and at the schedule point `n = n_cmd` the
@@ -270,7 +270,7 @@ impl Engine {
         }
     }
 
-    /// Scheduled engine speed `n_cmd(θ)` (TVE §5.6), rad/s.
+    /// Scheduled engine speed `n_cmd(θ)` ([@est-command-schedule]), rad/s.
     #[inline]
     pub fn scheduled_speed_radps(&self, throttle: f64) -> f64 {
         self.sched_speed.eval(Self::clamp_throttle(throttle))
@@ -445,7 +445,7 @@ mod tests {
                 );
             }
         }
-        // TVE §5.5: 1800 → 1880, 2000 → 1890; midpoint 1900 → 1885.
+        // [@est-full-load-curve]: 1800 → 1880, 2000 → 1890; midpoint 1900 → 1885.
         assert!((e.full_load_torque_nm(rpm_to_radps(1900.0)) - 1885.0).abs() < 1e-9);
         // governor droop: 800 at 2750, 0 at 2850, half-way 400 at 2800.
         assert!((e.full_load_torque_nm(rpm_to_radps(2800.0)) - 400.0).abs() < 1e-9);
@@ -583,7 +583,7 @@ mod tests {
     fn idle_governor_holds_idle_against_the_accessory_load() {
         // Free engine at closed throttle: find where net torque is zero (bisection) — it must be
         // inside the idle droop band, and the net torque must restore that speed (stable).
-        // The accessory load is the pre-calibration estimate (5 kW, TVE §5.4-5.5), the load the
+        // The accessory load is the pre-calibration estimate (5 kW, [@est-accessory-load]), the load the
         // idle-fuel band below was estimated with: this tests the engine's friction and fuel
         // calibration, not `tracksim calibrate`'s accessory load (19 kW, fitted to Table 1),
         // which idles at ~7 L/h, above the band; see the next test and the README.
@@ -600,7 +600,7 @@ mod tests {
             n_eq > s.idle_rpm - s.idle_droop_rpm && n_eq < s.idle_rpm,
             "{n_eq}"
         );
-        // Out-of-sample check (TVE §5.5): idle fuel 4–6 L/h with accessories.
+        // Out-of-sample check ([@est-bsfc-targets]): idle fuel 4–6 L/h with accessories.
         let lph = e.fuel_lph(w_eq, &e.torque(w_eq, 0.0));
         assert!(
             (4.0..=6.0).contains(&lph),
@@ -608,13 +608,13 @@ mod tests {
         );
     }
 
-    /// The accessory load estimated before calibration, W (TVE §5.4: alternator and pumps).
+    /// The accessory load estimated before calibration, W ([@est-accessory-load]: alternator and pumps).
     const PRE_CALIBRATION_ACCESSORY_W: f64 = 5000.0;
 
     #[test]
     fn calibrated_accessory_load_idles_above_the_estimated_band() {
         // With the calibrated accessory load (calibration/bradley-m2a2.toml) the closed-throttle
-        // fuel at idle rises above the TVE §5.5 band of 4-6 L/h: a tension between the Table 1
+        // fuel at idle rises above the [@est-bsfc-targets] band of 4-6 L/h: a tension between the Table 1
         // fit and that estimate, stated here so a recalibration that removes it (or makes it
         // worse) is noticed.
         let s = PlantPartsSpec::from_toml(
@@ -643,7 +643,7 @@ mod tests {
 
     #[test]
     fn bsfc_matches_the_tve_points_within_5_percent() {
-        // TVE §5.5. Calibration targets (the parameters were chosen for these, see the TOML):
+        // [@est-bsfc-targets]. Calibration targets (the parameters were chosen for these, see the TOML):
         // best 210 g/kWh at 1800 rpm / 80 % load, rated 230–235 at 2600 / 100 %.
         let e = engine();
         let within = |got: f64, want: f64| (got / want - 1.0).abs() <= 0.05;
@@ -704,7 +704,7 @@ mod tests {
 
     #[test]
     fn fan_and_accessories_take_10_to_15_percent_at_rated() {
-        // TVE §5.4: fan and accessories 10–15 % of gross power at rated speed.
+        // [@est-accessory-share]: fan and accessories 10–15 % of gross power at rated speed.
         let e = engine();
         let w = e.rated_speed_radps();
         let t = e.torque(w, 1.0);

@@ -47,7 +47,7 @@ pub struct FullLoadSpec {
     pub torque_nm: Vec<f64>,
 }
 
-/// `[engine.schedule]`: the command schedule (TVE §5.6).
+/// `[engine.schedule]`: the command schedule ([@est-command-schedule]).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScheduleSpec {

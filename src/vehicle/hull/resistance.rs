@@ -147,7 +147,7 @@ mod tests {
     use crate::units::kph_to_mps;
     use crate::vehicle::parts_spec::PlantPartsSpec;
 
-    /// SCD §5: M2A2 ODS combat mass (the hull's parameter; here only to check the note's
+    /// [@est-sim-mass]: M2A2 ODS combat mass (the hull's parameter; here only to check the
     /// numbers).
     const MASS_KG: f64 = 30_100.0;
 
@@ -158,8 +158,8 @@ mod tests {
     }
 
     #[test]
-    fn drag_matches_the_note() {
-        // SCD §2.2: 292 N at 30 km/h, 1.33 kN at 64 km/h.
+    fn drag_matches_the_closed_form() {
+        // [@drv-aero-share]: 292 N at 30 km/h, 1.33 kN at 64 km/h.
         let (r, _) = parts();
         assert!((r.aero_force_n(kph_to_mps(30.0)) - 292.0).abs() < 0.5);
         assert!((r.aero_force_n(kph_to_mps(64.0)) - 1330.0).abs() < 5.0);
@@ -171,10 +171,10 @@ mod tests {
     }
 
     #[test]
-    fn rolling_resistance_matches_the_note() {
-        // SCD §2.1 table: 3.20 % at 20 km/h, 3.80 % at 40, 4.52 % at 64 (secondary road);
-        // §2.2: about 10.3 kN at 30 km/h and 13.3 kN at 64 km/h. The law with the note's
-        // coefficients (2.6 % + 0.030 %/(km/h)); the vehicle file now carries the values
+    fn rolling_resistance_matches_the_closed_form() {
+        // [@est-crr-law]: 3.20 % at 20 km/h, 3.80 % at 40, 4.52 % at 64 (secondary road);
+        // about 10.3 kN at 30 km/h and 13.3 kN at 64 km/h [@drv-aero-share]. The law with the
+        // estimate's coefficients (2.6 % + 0.030 %/(km/h)); the vehicle file now carries the values
         // `tracksim calibrate` fitted to Table 1.
         let p = PlantPartsSpec::embedded_default().unwrap();
         let mut spec = p.resistance.clone();
@@ -211,7 +211,7 @@ mod tests {
 
     #[test]
     fn grade_force_is_weight_times_sine() {
-        // 60 % grade (TVE §2): θ = atan(0.6) = 30.96°, sin θ = 0.5145.
+        // 60 % grade ([@m2a2-gradient]): θ = atan(0.6) = 30.96°, sin θ = 0.5145.
         let g = Grade::from_fraction(0.6);
         assert!((g.sin - 0.6f64.atan().sin()).abs() < 1e-15);
         assert!((g.cos - 0.6f64.atan().cos()).abs() < 1e-15);

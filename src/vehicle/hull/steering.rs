@@ -15,25 +15,25 @@
 //! `a_y = |V·Ω| = V²/R`; `f = C_RR/100`.
 //!
 //! * eq. 6, effective tread: `R = ((W + βL)/2)·(S_o + S_i)/(S_o − S_i)`, i.e. belt speeds
-//!   `S_l,r = V ∓ Ω·B_eff/2` with `B_eff = W + β(λ)·L`; `β(λ)` a polynomial (SCD §1.4 Coulomb fit
+//!   `S_l,r = V ∓ Ω·B_eff/2` with `B_eff = W + β(λ)·L`; `β(λ)` a polynomial (the Coulomb fit [@drv-coulomb-beta]
 //!   `−0.075 + 0.241λ + 0.026λ²`).
-//! * `K0(λ)` a polynomial (SCD §1.3: `λ/2` makes eq. 8 Wong's `μ·G·L/4` at K1 = 1; §1.4 the
-//!   Coulomb-reduced `0.557λ − 0.094λ²`). `K1(R) = 1/(a + b·R/W)` (Crosley/Steeds fit via Wong,
-//!   SCD §1.5, `a = 0.925, b = 0.15`, 1 at R = W/2), optionally floored.
+//! * `K0(λ)` a polynomial (`λ/2` makes eq. 8 Wong's `μ·G·L/4` at K1 = 1 [@drv-k0-equivalence]; the
+//!   Coulomb-reduced `0.557λ − 0.094λ²`). `K1(R) = 1/(a + b·R/W)` (the radius fit quoted by Wong
+//!   [@wong-k1-law], normalised [@drv-k1-normalised], `a = 0.925, b = 0.15`, 1 at R = W/2), optionally floored.
 //! * eq. 7, forward shift of the centre of rotation: `dY = L·a_y/(2·g·cos θ·μ)` (eq. 7 with
 //!   `g cos θ` for the normal load on a grade), clamped at `0.99·L/2`; clamping means
 //!   `a_y ≥ μ·g·cos θ`: the whole footprint slides outward (`lateral_skid`).
 //! * eq. 8, paper form: `M = N·μ·{K0·K1·W/2 + dY²/L} + m·a_y·{f·H_cg − dY}`.
-//! * consistent form (SCD §1.3 item 5b): `M = K1·μ·N·K0·(W/2)·(1 − (2dY/L)²) + f·H_cg·m·a_y`.
+//! * consistent form ([@drv-moment-clamp]): `M = K1·μ·N·K0·(W/2)·(1 − (2dY/L)²) + f·H_cg·m·a_y`.
 //!   Both agree exactly when K1 = 1 and K0 = L/(2W) (tested).
-//! * Longitudinal resistance of the shifted centre (SCD §1.3 item 6): `m·a_y·dY/R = m·Ω²·dY`.
+//! * Longitudinal resistance of the shifted centre ([@wong-shifted-centre]): `m·a_y·dY/R = m·Ω²·dY`.
 //! * Load transfer: `N_l,r = N/2 ∓ m·a_lat·H_cg/W`, `a_lat = V·Ω` (positive to the left).
 //! * Sprocket forces: `F_l,r = R_x/2 ∓ M_z/W` where `M_z` is the yaw moment the tracks must
-//!   apply (steady turn: the turning resistance; SCD §1.7 `F_o,i = R_x/2 ± M/W`); the lever is
+//!   apply (steady turn: the turning resistance; `F_o,i = R_x/2 ± M/W` [@wong-sprocket-forces]); the lever is
 //!   the true tread W. Adhesion: `|F| ≤ μ_adh·N` per track.
-//! * Steering power `M·|Ω|` (regenerative steer, SCD §1.7).
+//! * Steering power `M·|Ω|` (regenerative steer, [@drv-regen-steer-power]).
 //!
-//! # The paper form's negative moment (SCD §1.3 item 5, table 1.8)
+//! # The paper form's negative moment ([@drv-moment-clamp])
 //!
 //! In eq. 8 K1 multiplies only the first term while `−m·a_y·dY` is not reduced, so at large R
 //! and moderate `a_y` the paper form goes negative (−0.7 kN·m at R = 60 m, −21 kN·m at 100 m for
@@ -45,7 +45,7 @@
 //!
 //! Without a K1 floor, `K1 ≈ W/(b·R) = W·|Ω|/(b·|V|)` at large R, so every term of M vanishes
 //! linearly (or faster) in |Ω| at fixed V > 0: the moment goes smoothly to zero at straight
-//! running and its signed value is continuous through Ω = 0. A floor (SCD §5 suggests 0.10 as an
+//! running and its signed value is continuous through Ω = 0. A floor ([@est-k1-floor]: 0.10 as an
 //! estimate guard for R > ~150 m) keeps a finite moment as Ω → 0 and so puts a step at straight
 //! running; it is off by default. At standstill (V = 0) the pivot moment
 //! `N·μ·K0·K1(0)·W/2` is Coulomb friction and would flip sign with Ω. The signed moment is
@@ -58,7 +58,7 @@ use serde::Deserialize;
 use crate::units::G;
 use crate::validate::{Checker, SpecError};
 
-/// The forward shift dY is clamped at this fraction of L/2 (SCD §5: `dY ≤ 0.99·L/2`): beyond
+/// The forward shift dY is clamped at this fraction of L/2 ([@drv-dy-limit]: `dY ≤ 0.99·L/2`): beyond
 /// L/2 the footprint slides bodily; the margin keeps `1 − (2dY/L)²` away from zero.
 pub const DY_MAX_FRACTION_OF_HALF_LENGTH: f64 = 0.99;
 
@@ -68,7 +68,7 @@ pub const DY_MAX_FRACTION_OF_HALF_LENGTH: f64 = 0.99;
 pub enum MomentForm {
     /// The source paper's eq. 8 verbatim, clamped at ≥ 0.
     Paper,
-    /// SCD §1.3 (b): K1 applied to the whole sliding term.
+    /// K1 applied to the whole sliding term ([@drv-moment-clamp]).
     Consistent,
 }
 
@@ -400,7 +400,7 @@ impl Steering {
 
     /// Track forces `F_l,r = R_x/2 ∓ M_z/W` that give the total longitudinal force `r_x_n` and
     /// the yaw moment `yaw_moment_nm` (about +z) the tracks must apply. For a steady turn
-    /// `M_z = −TurnResistance::yaw_moment_nm`; in a transient add `I_z·dΩ/dt` (SCD §1.7).
+    /// `M_z = −TurnResistance::yaw_moment_nm`; in a transient add `I_z·dΩ/dt` ([@wong-sprocket-forces]).
     #[inline]
     pub fn sprocket_forces(&self, r_x_n: f64, yaw_moment_nm: f64) -> SprocketForces {
         let d = yaw_moment_nm / self.tread_m;
@@ -410,7 +410,7 @@ impl Steering {
         }
     }
 
-    /// Steady-turn track forces (SCD §1.7 `F_o,i = R_x/2 ± M/W`): those that balance the
+    /// Steady-turn track forces (`F_o,i = R_x/2 ± M/W`, [@wong-sprocket-forces]): those that balance the
     /// turning resistance `t` while pushing `r_x_n` in total.
     #[inline]
     pub fn steady_sprocket_forces(&self, r_x_n: f64, t: &TurnResistance) -> SprocketForces {
@@ -436,7 +436,7 @@ mod tests {
     use super::*;
     use crate::vehicle::parts_spec::PlantPartsSpec;
 
-    /// SCD §1.8 inputs: m = 30,100 kg (the hull's parameter), μ = 0.6, C_RR = 2.6 + 0.030·V_kmh.
+    /// [@drv-worked-turns] inputs: m = 30,100 kg (the hull's parameter), μ = 0.6, C_RR = 2.6 + 0.030·V_kmh.
     const MASS_KG: f64 = 30_100.0;
     const MU: f64 = 0.6;
     fn c_rr(v_mps: f64) -> f64 {
@@ -460,13 +460,13 @@ mod tests {
     }
 
     #[test]
-    fn geometry_factors_match_the_note() {
-        // SCD §1.4: β(1.56) = 0.364, B_eff = 3.92 m; K0 = λ/2 = 0.78.
+    fn geometry_factors_match_the_closed_form() {
+        // [@drv-coulomb-beta]: β(1.56) = 0.364, B_eff = 3.92 m; K0 = λ/2 = 0.78 [@est-k0].
         let st = model(MomentForm::Paper);
         assert!((st.beta() - 0.364).abs() < 0.0005, "{}", st.beta());
         assert!((st.effective_tread_m() - 3.92).abs() < 0.005);
         assert!((st.k0() - 0.78).abs() < 1e-12);
-        // SCD §1.5 table, 3 decimals.
+        // [@drv-k1-normalised], 3 decimals.
         for (r, k1) in [
             (0.0, 1.081),
             (1.25, 1.000),
@@ -486,7 +486,7 @@ mod tests {
     #[test]
     fn eq6_and_its_inverse_agree() {
         let st = model(MomentForm::Paper);
-        // SCD §1.10: inner track stopped → R = (W + βL)/2 = 1.96 m.
+        // [@drv-worked-turns]: inner track stopped → R = (W + βL)/2 = 1.96 m.
         assert!((st.turn_radius_m(2.0, 0.0) - 1.96).abs() < 0.005);
         assert_eq!(st.turn_radius_m(1.0, -1.0), 0.0); // pivot
         assert_eq!(st.turn_radius_m(3.0, 3.0), f64::INFINITY);
@@ -498,7 +498,7 @@ mod tests {
         assert!((st.turn_radius_m(r, l) - v / om).abs() < 1e-9);
     }
 
-    /// SCD table 1.8 rows: R, V, paper M, form (b) M (kN·m), F_o, F_i (kN), M·Ω (kW).
+    /// [@drv-worked-turns] rows: R, V, paper M, form (b) M (kN·m), F_o, F_i (kN), M·Ω (kW).
     const TABLE_1_8: [(f64, f64, f64, f64, f64, f64, f64); 8] = [
         (1.25, 1.50, 158.4, 158.4, 67.4, -59.3, 190.0),
         (10.0, 5.42, 73.6, 88.4, 40.1, -30.7, 47.9),
@@ -570,7 +570,7 @@ mod tests {
 
     #[test]
     fn forms_agree_at_k1_one_and_k0_l_over_2w() {
-        // SCD §1.3 item 4: with K1 = 1 and K0 = L/(2W) the paper form is Wong's shifted-centre
+        // [@drv-k0-equivalence]: with K1 = 1 and K0 = L/(2W) the paper form is Wong's shifted-centre
         // moment plus the load-transfer term, i.e. the consistent form.
         let base = SteeringSpec {
             k1_offset: 1.0,
@@ -619,7 +619,7 @@ mod tests {
         let t = steady(&st, v, r);
         let dy = 3.90 * v * v / (2.0 * G * MU * r);
         assert!((t.dy_m - dy).abs() < 1e-12 && !t.lateral_skid);
-        assert!((t.dy_m - 0.97).abs() < 0.005); // SCD table 1.8
+        assert!((t.dy_m - 0.97).abs() < 0.005); // [@drv-worked-turns]
                                                 // a_y = 0.8 g > μ g: clamped at 0.99·L/2, flagged
         let v = (0.8 * G * r).sqrt();
         let t = steady(&st, v, r);
@@ -634,7 +634,7 @@ mod tests {
 
     #[test]
     fn pivot_moment_is_186_7_knm_and_power_149_kw() {
-        // SCD table 1.8 pivot row: 186.7 kN·m, F_o/F_i 78.5/−70.9 kN, 149 kW at 0.8 rad/s.
+        // [@drv-worked-turns] pivot row: 186.7 kN·m, F_o/F_i 78.5/−70.9 kN, 149 kW at 0.8 rad/s.
         for form in [MomentForm::Paper, MomentForm::Consistent] {
             let st = model(form);
             let pm = st.pivot_moment_nm(MASS_KG, 1.0, MU);
@@ -730,7 +730,7 @@ mod tests {
             ..TurnInput::steady(MASS_KG, 1.0, MU, c_rr(v), v, r)
         });
         assert!((back.normal_left_n - t.normal_right_n).abs() < 1e-6);
-        // The table 1.8 forces are within adhesion at μ = 0.6 (steerability, SCD §1.7) ...
+        // The worked turns' forces are within adhesion at μ = 0.6 (steerability, [@drv-steerability]) ...
         let f = st.steady_sprocket_forces(c_rr(v) / 100.0 * n, &t);
         let a = Steering::adhesion(&f, &t, 0.6);
         assert!(!a.left_exceeded && !a.right_exceeded);

@@ -1,12 +1,12 @@
 //! Per-component losses, estimated from the lossless power flow (the method of McGough's 2012
-//! paper as its abstract describes it: solve the ideal flow, then charge each component's loss
+//! paper as its abstract describes it [@mcgough-2012]: solve the ideal flow, then charge each component's loss
 //! from its own speed and torque). The total is drawn from the input shaft, so
 //! `P_in = P_out + P_loss` holds by construction and every term is `>= 0`: losses never create
 //! power.
 //!
 //! | component | loss power |
 //! |---|---|
-//! | planetary set | `(1 - eta_mesh) |T_s (w_s - w_c)|` (rolling power seen from the carrier; basic-ratio method, e.g. Mueller, *Epicyclic Drive Trains*) |
+//! | planetary set | `(1 - eta_mesh) |T_s (w_s - w_c)|` (rolling power seen from the carrier; basic-ratio method, e.g. Mueller, *Epicyclic Drive Trains* [@mueller-1982]) |
 //! | gear train | `(1 - eta) |T_to w_to|` |
 //! | HSU leakage (pump and motor) | `k_leak dp^2`, `k_leak = f_leak Q_rated / dp_rated` (laminar leakage) |
 //! | HSU torque loss | `f_T |lambda| (|w_p| + |w_m|)` (friction proportional to pressure, both shafts) |
@@ -255,7 +255,7 @@ mod tests {
         let h = hsu();
         let w = rpm_to_radps(2600.0);
         let rated = h.efficiency(400e5, w, 1.0).unwrap();
-        // TVE 5.4: 0.80-0.85 near design pressure and speed
+        // [@est-hsu-losses]: 0.80-0.85 near design pressure and speed
         assert!((0.80..=0.88).contains(&rated.overall), "{rated:?}");
         assert!(rated.volumetric > 0.9 && rated.mechanical > 0.85);
         // falls to 0.6-0.7 at low pressure or low speed
