@@ -6,6 +6,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use drivers::Controls;
 use tracksim::sim::run::Simulation;
 use tracksim::vehicle::hull::resistance::Grade;
+use tracksim::vehicle::hull::surface::SurfaceKind;
 use tracksim::vehicle::hull::Ground;
 use tracksim::vehicle::model::Vehicle;
 
@@ -13,7 +14,7 @@ fn bench(c: &mut Criterion) {
     let v = Vehicle::bradley().unwrap();
     let ground = Ground {
         grade: Grade::LEVEL,
-        surface: v.surface("secondary_road").unwrap(),
+        surface: v.surface(SurfaceKind::SecondaryRoad).unwrap(),
     };
     let mut sim = Simulation::new(&v, 1e-3);
     // Bring it to a steady turning state: 25 s at part throttle, a little yoke.

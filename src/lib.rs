@@ -18,7 +18,7 @@
 //! | [`plot`] | PNG line charts for `performance --plots` and `compare --plots` |
 //! | [`cli`] | clap commands, table and JSON output |
 //! | [`files`] | writing result files whole (beside, then renamed) |
-//! | [`parallel`] | deterministic parallel map over indices (crossbeam scoped threads) |
+//! | [`parallel`] | deterministic parallel map over indices (scoped threads) |
 //! | [`validate`] | spec validation helpers and the error that names file, key and allowed range |
 //! | [`units`] | unit conversions and physical constants |
 //!

@@ -1,4 +1,4 @@
-//! Deterministic parallel map over indices on scoped threads (crossbeam).
+//! Deterministic parallel map over indices on scoped threads (`std::thread::scope`).
 //!
 //! Work item `i` always computes the same value whatever the thread count, and results come back
 //! in index order, so a parallel run is bit-identical to a serial one.
@@ -25,10 +25,10 @@ pub fn map<T: Send>(n: usize, threads: usize, f: impl Fn(usize) -> T + Sync) -> 
         return (0..n).map(f).collect();
     }
     let next = AtomicUsize::new(0);
-    let mut parts: Vec<Vec<(usize, T)>> = crossbeam::thread::scope(|s| {
+    let mut parts: Vec<Vec<(usize, T)>> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..threads)
             .map(|_| {
-                s.spawn(|_| {
+                s.spawn(|| {
                     let mut out = Vec::new();
                     loop {
                         let i = next.fetch_add(1, Ordering::Relaxed);
@@ -44,8 +44,7 @@ pub fn map<T: Send>(n: usize, threads: usize, f: impl Fn(usize) -> T + Sync) -> 
             .into_iter()
             .map(|h| h.join().expect("a parallel worker panicked"))
             .collect()
-    })
-    .expect("a parallel worker panicked");
+    });
     let mut all: Vec<(usize, T)> = parts.drain(..).flatten().collect();
     all.sort_by_key(|(i, _)| *i);
     all.into_iter().map(|(_, t)| t).collect()

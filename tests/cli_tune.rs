@@ -52,7 +52,7 @@ fn tune_writes_a_driver_file_that_lap_reads_back_with_the_same_gains() {
 
     // The file holds what the relay test measures, bit for bit.
     let v = Vehicle::bradley().unwrap();
-    let surface = v.surface(&v.default_surface).unwrap();
+    let surface = v.surface(v.default_surface).unwrap();
     let ug = robust_speed_loop_gains(&v, surface, 20.0, 2e-3).unwrap();
     // ... which is the least-Ku relay test over the tune grades, level ground among them
     let level = Ground {

@@ -26,7 +26,7 @@ const HOLD: PidGains = PidGains {
 /// Fuel rate (L/h) of the dynamic model held at `kph` on `grade` by a PI throttle loop, averaged
 /// over the last 15 s of a 90 s run.
 fn dynamic_fuel_lph(v: &Vehicle, kph: f64, grade: f64) -> (f64, f64) {
-    let surface = v.surface(&v.default_surface).unwrap();
+    let surface = v.surface(v.default_surface).unwrap();
     let ground = Ground {
         grade: Grade::from_fraction(grade),
         surface,
@@ -56,7 +56,7 @@ fn dynamic_fuel_lph(v: &Vehicle, kph: f64, grade: f64) -> (f64, f64) {
 #[test]
 fn steady_tables_agree_with_the_dynamic_model_at_steady_state_within_one_percent() {
     let v = Vehicle::bradley().unwrap();
-    let surface = v.surface(&v.default_surface).unwrap();
+    let surface = v.surface(v.default_surface).unwrap();
     // grid nodes, so the table entry is the steady solve itself
     let axes = TableAxes {
         speed_mps: Axis::new(kph_to_mps(20.0), kph_to_mps(30.0), 2),
@@ -83,7 +83,7 @@ fn steady_tables_agree_with_the_dynamic_model_at_steady_state_within_one_percent
 #[test]
 fn the_coarse_throttle_scan_finds_the_same_points_as_the_fine_one() {
     let v = Vehicle::bradley().unwrap();
-    let surface = v.surface(&v.default_surface).unwrap();
+    let surface = v.surface(v.default_surface).unwrap();
     for &(kph, g, r) in &[
         (10.0, 0.0, f64::INFINITY),
         (25.0, 0.05, 60.0),
@@ -108,7 +108,7 @@ fn the_coarse_throttle_scan_finds_the_same_points_as_the_fine_one() {
 #[test]
 fn interpolated_fuel_is_within_one_percent_of_exact_points_between_nodes() {
     let v = Vehicle::bradley().unwrap();
-    let surface = v.surface(&v.default_surface).unwrap();
+    let surface = v.surface(v.default_surface).unwrap();
     let axes = TableAxes::covering(
         kph_to_mps(40.0),
         -0.05,
@@ -154,7 +154,7 @@ fn interpolated_fuel_is_within_one_percent_of_exact_points_between_nodes() {
 #[test]
 fn recovery_acceleration_falls_with_speed_and_grade() {
     let v = Vehicle::bradley().unwrap();
-    let surface = v.surface(&v.default_surface).unwrap();
+    let surface = v.surface(v.default_surface).unwrap();
     let r = Recovery::build(&v, &surface, Axis::new(0.0, 0.1, 2), 15.0, 2).unwrap();
     let a = |kph: f64, g: f64| r.accel_mps2(kph_to_mps(kph), g);
     assert!(a(0.0, 0.0) > 0.5, "from rest: {}", a(0.0, 0.0));
@@ -187,7 +187,7 @@ fn recovery_acceleration_falls_with_speed_and_grade() {
 #[test]
 fn quasi_laps_never_exceed_the_target_and_account_for_every_metre() {
     let v = Vehicle::bradley().unwrap();
-    let surface = v.surface(&v.default_surface).unwrap();
+    let surface = v.surface(v.default_surface).unwrap();
     let course = Course::builtin("munson").unwrap();
     let targets = [20.0, 30.0];
     let m = QuasiModel::for_targets(&v, &surface, &course, &targets, 2).unwrap();
@@ -222,7 +222,7 @@ fn quasi_laps_never_exceed_the_target_and_account_for_every_metre() {
 #[test]
 fn a_turn_lateral_limit_caps_every_turning_metre_and_leaves_the_straight_lap_alone() {
     let v = Vehicle::bradley().unwrap();
-    let surface = v.surface(&v.default_surface).unwrap();
+    let surface = v.surface(v.default_surface).unwrap();
     let course = Course::builtin("munson").unwrap();
     let mut m = QuasiModel::for_targets(&v, &surface, &course, &[50.0], 2).unwrap();
     let target = kph_to_mps(50.0);

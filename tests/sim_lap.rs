@@ -119,11 +119,11 @@ fn the_speed_loop_does_not_chatter_between_throttle_and_brake_on_descents() {
         assert!(n < MAX_CROSSINGS, "embedded set, {kph} km/h: {n} crossings");
     }
     let root = env!("CARGO_MANIFEST_DIR");
-    let text = std::fs::read_to_string(format!("{root}/calibration/bradley-m2a2.toml")).unwrap();
-    let cal = Vehicle::load("calibration/bradley-m2a2.toml", &text).unwrap();
-    let course = Course::load(format!("{root}/calibration/munson.toml")).unwrap();
+    let text = std::fs::read_to_string(format!("{root}/vehicles/bradley-m2a2.toml")).unwrap();
+    let cal = Vehicle::load("vehicles/bradley-m2a2.toml", &text).unwrap();
+    let course = Course::load(format!("{root}/courses/munson.toml")).unwrap();
     let driver = tracksim::sim::files::driver_file::DriverFile::load(format!(
-        "{root}/calibration/pid-follower.toml"
+        "{root}/drivers/pid-follower.toml"
     ))
     .unwrap();
     let opts = LapOptions {

@@ -3,6 +3,7 @@
 
 use drivers::TuningRule;
 use tracksim::sim::maneuver::{run_maneuver, ManeuverError, ManeuverOptions};
+use tracksim::vehicle::hull::surface::SurfaceKind;
 use tracksim::vehicle::model::Vehicle;
 
 mod common;
@@ -13,7 +14,14 @@ fn fly(
     opts: &ManeuverOptions,
 ) -> Result<tracksim::sim::maneuver::ManeuverReport, ManeuverError> {
     let v = Vehicle::bradley().unwrap();
-    run_maneuver(&v, speed, radius, "secondary_road", opts, &mut |_, _, _| {})
+    run_maneuver(
+        &v,
+        speed,
+        radius,
+        SurfaceKind::SecondaryRoad,
+        opts,
+        &mut |_, _, _| {},
+    )
 }
 
 #[test]
@@ -54,7 +62,7 @@ fn pessen_gains_limit_cycle_on_the_estimate_set_and_settle_on_the_calibrated_veh
         &estimates,
         25.0,
         50.0,
-        "secondary_road",
+        SurfaceKind::SecondaryRoad,
         &opts,
         &mut |_, _, _| {},
     ) {
@@ -80,8 +88,6 @@ fn bad_requests_get_clear_answers() {
         "{e}"
     );
     let v = Vehicle::bradley().unwrap();
-    let e = run_maneuver(&v, 25.0, 50.0, "ice", &o, &mut |_, _, _| {})
-        .unwrap_err()
-        .to_string();
+    let e = v.surface_named("ice").unwrap_err().to_string();
     assert!(e.contains("unknown surface `ice`"), "{e}");
 }

@@ -3,6 +3,7 @@
 
 use tracksim::analysis::steady::steady_point;
 use tracksim::sim::maneuver::{run_maneuver, ManeuverOptions};
+use tracksim::vehicle::hull::surface::SurfaceKind;
 use tracksim::vehicle::model::Vehicle;
 
 mod common;
@@ -10,7 +11,7 @@ mod common;
 #[test]
 fn steady_straight_fuel_matches_the_dynamic_model_at_steady_speed() {
     let v = Vehicle::bradley().unwrap();
-    let s = v.surface("secondary_road").unwrap();
+    let s = v.surface(SurfaceKind::SecondaryRoad).unwrap();
     let p = steady_point(&v, 25.0 / 3.6, 0.0, f64::INFINITY, &s);
     assert!(p.feasible, "{p:?}");
     // The maneuver's speed loop leaves a slow +-0.3 km/h swing (period ~5 s) that decays over a
@@ -20,7 +21,15 @@ fn steady_straight_fuel_matches_the_dynamic_model_at_steady_speed() {
         settle_s: 40.0,
         ..ManeuverOptions::default()
     };
-    let dynamic = run_maneuver(&v, 25.0, 50.0, "secondary_road", &opts, &mut |_, _, _| {}).unwrap();
+    let dynamic = run_maneuver(
+        &v,
+        25.0,
+        50.0,
+        SurfaceKind::SecondaryRoad,
+        &opts,
+        &mut |_, _, _| {},
+    )
+    .unwrap();
     let rel = p.fuel_rate_lph / dynamic.fuel_rate_straight_lph - 1.0;
     assert!(
         rel.abs() < 0.01,
@@ -35,7 +44,7 @@ fn level_top_speed_lies_between_61_and_63_kph() {
     // The range-3 sweep end is calibrated to FM 3-22.1's 61 km/h [@cal-range3-end], so this is a consistency check
     // of the steady solver with that calibration, not an independent validation.
     let v = Vehicle::bradley().unwrap();
-    let s = v.surface("dry_paved").unwrap();
+    let s = v.surface(SurfaceKind::DryPaved).unwrap();
     assert!(steady_point(&v, 61.0 / 3.6, 0.0, f64::INFINITY, &s).feasible);
     let p = steady_point(&v, 63.0 / 3.6, 0.0, f64::INFINITY, &s);
     assert!(
@@ -52,7 +61,7 @@ fn level_top_speed_lies_between_61_and_63_kph() {
 fn climbs_a_60_percent_grade() {
     // FM 3-22.1: 60 % gradeability [@m2a2-gradient]. Out of sample: nothing was fitted to it.
     let v = Vehicle::bradley().unwrap();
-    let s = v.surface("dry_paved").unwrap();
+    let s = v.surface(SurfaceKind::DryPaved).unwrap();
     let p = steady_point(&v, 5.0 / 3.6, 0.60, f64::INFINITY, &s);
     assert!(p.feasible, "{p:?}");
     assert_eq!(p.range, "1");
@@ -61,7 +70,7 @@ fn climbs_a_60_percent_grade() {
 #[test]
 fn an_impossible_point_says_why() {
     let v = Vehicle::bradley().unwrap();
-    let s = v.surface("secondary_road").unwrap();
+    let s = v.surface(SurfaceKind::SecondaryRoad).unwrap();
     for (kph, grade, r) in [
         (25.0, 0.0, 3.0),
         (90.0, 0.0, f64::INFINITY),
@@ -79,7 +88,7 @@ fn an_impossible_point_says_why() {
 #[test]
 fn steady_tight_turn_matches_the_dynamic_maneuver_at_25_kph_16_m() {
     let v = Vehicle::bradley().unwrap();
-    let s = v.surface("secondary_road").unwrap();
+    let s = v.surface(SurfaceKind::SecondaryRoad).unwrap();
     let p = steady_point(&v, 25.0 / 3.6, 0.0, 16.0, &s);
     assert!(p.feasible, "{p:?}");
     let mut run = Vec::new();
@@ -87,7 +96,7 @@ fn steady_tight_turn_matches_the_dynamic_maneuver_at_25_kph_16_m() {
         &v,
         25.0,
         16.0,
-        "secondary_road",
+        SurfaceKind::SecondaryRoad,
         &ManeuverOptions::default(),
         &mut |sim, sig, _| {
             run.push((
@@ -138,7 +147,7 @@ fn steady_tight_turn_matches_the_dynamic_maneuver_at_25_kph_16_m() {
 #[test]
 fn steady_turn_strokes_give_the_merritt_belt_speeds() {
     let v = Vehicle::bradley().unwrap();
-    let s = v.surface("dry_paved").unwrap();
+    let s = v.surface(SurfaceKind::DryPaved).unwrap();
     let dp = &v.drivetrain;
     for (kph, r) in [(10.0, 8.0), (25.0, 16.0), (25.0, 50.0), (40.0, 25.0)] {
         let p = steady_point(&v, kph / 3.6, 0.0, r, &s);
@@ -175,7 +184,10 @@ fn figure_5_ratio_at_the_default_sweep_speed_is_about_twice() {
     // The regime analysis of DEFAULT_SWEEP_SPEED_KPH was made on the estimate set; the
     // calibrated default's figures are in its docs too (checked below).
     let v = common::estimate_vehicle();
-    for (surface, lo, hi) in [("dry_paved", 1.8, 2.8), ("secondary_road", 1.7, 2.5)] {
+    for (surface, lo, hi) in [
+        (SurfaceKind::DryPaved, 1.8, 2.8),
+        (SurfaceKind::SecondaryRoad, 1.7, 2.5),
+    ] {
         let s = v.surface(surface).unwrap();
         let speed = DEFAULT_SWEEP_SPEED_KPH / 3.6;
         let straight = steady_point(&v, speed, 0.0, f64::INFINITY, &s);
@@ -203,7 +215,7 @@ fn figure_5_ratio_at_the_default_sweep_speed_is_about_twice() {
     // accessory load and 4.46 % rolling resistance leave less for steering), and the ratio is
     // still about twice on dry paved road.
     let cal = Vehicle::bradley().unwrap();
-    let s = cal.surface("dry_paved").unwrap();
+    let s = cal.surface(SurfaceKind::DryPaved).unwrap();
     let speed = DEFAULT_SWEEP_SPEED_KPH / 3.6;
     let straight = steady_point(&cal, speed, 0.0, f64::INFINITY, &s);
     let r_min = min_radius_m(&cal, DEFAULT_SWEEP_SPEED_KPH, &s, 500.0).unwrap();

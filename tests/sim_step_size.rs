@@ -3,13 +3,22 @@
 //! straight so the speed loop's start-up swing has died out before the straight window.
 
 use tracksim::sim::maneuver::{run_maneuver, ManeuverOptions, ManeuverReport};
+use tracksim::vehicle::hull::surface::SurfaceKind;
 use tracksim::vehicle::model::Vehicle;
 
 #[test]
 fn the_maneuver_converges_with_the_step_size() {
     let v = Vehicle::bradley().unwrap();
     let fly = |opts: &ManeuverOptions| -> ManeuverReport {
-        run_maneuver(&v, 25.0, 50.0, "secondary_road", opts, &mut |_, _, _| {}).unwrap()
+        run_maneuver(
+            &v,
+            25.0,
+            50.0,
+            SurfaceKind::SecondaryRoad,
+            opts,
+            &mut |_, _, _| {},
+        )
+        .unwrap()
     };
     let settled = ManeuverOptions {
         settle_s: 40.0,

@@ -7,8 +7,9 @@ use serde::Serialize;
 use super::steady::steady_point;
 use crate::sim::run::{SimError, Simulation};
 use crate::units::{kph_to_mps, mps_to_kph};
+use crate::validate::SpecError;
 use crate::vehicle::hull::resistance::Grade;
-use crate::vehicle::hull::surface::Surface;
+use crate::vehicle::hull::surface::{Surface, SurfaceKind};
 use crate::vehicle::hull::Ground;
 use crate::vehicle::model::Vehicle;
 
@@ -45,7 +46,7 @@ pub struct RadiusPoint {
 #[derive(Debug, Clone, Serialize)]
 pub struct PerformanceReport {
     /// Surface the sweeps run on.
-    pub surface: String,
+    pub surface: SurfaceKind,
     /// Highest steady level-road speed, km/h.
     pub top_speed_kph: f64,
     /// Highest steady speed per grade.
@@ -168,15 +169,34 @@ pub fn accel_time_s(
     Ok(accel_run(v, target_kph, target_kph, surface, dt_s)?.time_to_target_s)
 }
 
-/// Runs every sweep on `surface`; the radius sweep at `sweep_speed_kph`.
+/// Why the sweeps could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum PerformanceError {
+    /// The vehicle file has no such surface.
+    #[error(transparent)]
+    Surface(#[from] SpecError),
+    /// The acceleration run ended early.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// The radius sweep's speed cannot be held on a straight.
+    #[error("the radius sweep speed {speed_kph} km/h cannot be held straight: {reason}")]
+    SweepSpeed {
+        /// The sweep speed, km/h.
+        speed_kph: f64,
+        /// Why not.
+        reason: String,
+    },
+}
+
+/// Runs every sweep on `surface_kind`; the radius sweep at `sweep_speed_kph`.
 pub fn performance(
     v: &Vehicle,
-    surface_name: &str,
+    surface_kind: SurfaceKind,
     sweep_speed_kph: f64,
     grades_pct: &[f64],
     dt_s: f64,
-) -> Result<PerformanceReport, String> {
-    let surface = v.surface(surface_name).map_err(|e| e.to_string())?;
+) -> Result<PerformanceReport, PerformanceError> {
+    let surface = v.surface(surface_kind)?;
     let top = max_speed_kph(v, 0.0, &surface);
     let speed_on_grade = grades_pct
         .iter()
@@ -191,14 +211,13 @@ pub fn performance(
         ACCEL_TRACE_TOP_FRACTION * top,
         &surface,
         dt_s,
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     let straight = steady_point(v, kph_to_mps(sweep_speed_kph), 0.0, f64::INFINITY, &surface);
     if !straight.feasible {
-        return Err(format!(
-            "the radius sweep speed {sweep_speed_kph} km/h cannot be held straight: {}",
-            straight.reason.unwrap_or_default()
-        ));
+        return Err(PerformanceError::SweepSpeed {
+            speed_kph: sweep_speed_kph,
+            reason: straight.reason.unwrap_or_default(),
+        });
     }
     let r_min =
         min_radius_m(v, sweep_speed_kph, &surface, RADIUS_SWEEP_START_M).unwrap_or(f64::NAN);
@@ -225,7 +244,7 @@ pub fn performance(
         .map(|p| p.fuel_rate_lph)
         .unwrap_or(f64::NAN);
     Ok(PerformanceReport {
-        surface: surface_name.to_string(),
+        surface: surface_kind,
         top_speed_kph: top,
         speed_on_grade,
         accel_0_48_s: accel.time_to_target_s.unwrap_or(f64::NAN),

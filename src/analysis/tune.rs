@@ -36,7 +36,7 @@ pub fn tune_schedule(
     dt_s: f64,
     threads: usize,
 ) -> Result<Vec<SchedulePoint>, TuneError> {
-    let surface = vehicle.surface(&vehicle.default_surface)?;
+    let surface = vehicle.surface(vehicle.default_surface)?;
     let one = |kph: f64| -> Result<SchedulePoint, TuneError> {
         if !(kph.is_finite() && kph > 0.0) {
             return Err(TuneError::BadSpeed { speed_kph: kph });

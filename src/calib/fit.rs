@@ -92,8 +92,9 @@ impl<'a> Model<'a> {
         }
     }
 
-    /// The inputs' current values of the parameters.
-    pub fn initial(&self) -> Result<[f64; N_PARAMS], FitError> {
+    /// The inputs' current values of the parameters (the fit itself starts from the estimate
+    /// set, [`super::prior::Prior`]).
+    pub fn current(&self) -> Result<[f64; N_PARAMS], FitError> {
         let vd = Doc::parse(&self.inputs.vehicle.0, &self.inputs.vehicle.1)?;
         let cd = Doc::parse(&self.inputs.course.0, &self.inputs.course.1)?;
         let get = |p: &Param| match p.file {
@@ -118,8 +119,8 @@ impl<'a> Model<'a> {
         for (p, &x) in PARAMS.iter().zip(values) {
             let c = comment.map(|f| f(p));
             match p.file {
-                FileKind::Vehicle => vd.set(p.key, x, c.as_deref()),
-                FileKind::Course => cd.set(p.key, x, c.as_deref()),
+                FileKind::Vehicle => vd.set(p.key, x, c.as_deref())?,
+                FileKind::Course => cd.set(p.key, x, c.as_deref())?,
             }
         }
         Ok((vd.text(), cd.text()))
@@ -134,7 +135,7 @@ impl<'a> Model<'a> {
         let course = Course::from_toml_str(&self.inputs.course.0, &ct)
             .map_err(|e| FitError::Course(e.to_string()))?;
         let surface = v
-            .surface(&v.default_surface)
+            .surface(v.default_surface)
             .map_err(|e| FitError::Vehicle(e.to_string()))?;
         let targets: Vec<f64> = self.paper.iter().map(|r| r.target_kph).collect();
         let model = QuasiModel::for_targets(&v, &surface, &course, &targets, self.threads)
@@ -243,7 +244,7 @@ fn gauss_newton_step(
 /// The fitted values and the final evaluation.
 #[derive(Debug, Clone, Serialize)]
 pub struct FitResult {
-    /// Values before the fit.
+    /// Values the fit started from.
     pub initial: [f64; N_PARAMS],
     /// Fitted values.
     pub fitted: [f64; N_PARAMS],
@@ -253,9 +254,8 @@ pub struct FitResult {
     pub evaluations: usize,
 }
 
-/// Runs the block fit from the inputs' current values.
-pub fn fit(model: &mut Model<'_>) -> Result<FitResult, FitError> {
-    let initial = model.initial()?;
+/// Runs the block fit from `initial` (in [`PARAMS`] order: the estimate set's values).
+pub fn fit(model: &mut Model<'_>, initial: [f64; N_PARAMS]) -> Result<FitResult, FitError> {
     let paper = model.paper;
     let mut x = initial;
     let clamp = |p: &Param, v: f64| v.clamp(p.bounds[0], p.bounds[1]);

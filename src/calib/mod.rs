@@ -13,10 +13,12 @@
 pub mod diagnose;
 pub mod fit;
 pub mod params;
+pub mod prior;
 
 use serde::Serialize;
 
 pub use fit::{fit, Column, FitError, FitResult, Inputs, Model};
+pub use prior::Prior;
 
 use crate::quasi::paper::PaperRow;
 

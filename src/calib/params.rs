@@ -100,6 +100,16 @@ pub enum ParamError {
         /// Key path.
         key: String,
     },
+    /// Something on the key's path is a value, not a table.
+    #[error("{file}: key `{key}`: `{table}` must be a table")]
+    NotATable {
+        /// File name.
+        file: String,
+        /// Key path.
+        key: String,
+        /// The part of the path that is not a table.
+        table: String,
+    },
 }
 
 /// Digits a calibrated value is written with (the fit is not better than that).
@@ -155,8 +165,12 @@ impl Doc {
             })
     }
 
-    /// Sets dotted `key` to `x`, with `comment` after it (tables are created as needed).
-    pub fn set(&mut self, key: &str, x: f64, comment: Option<&str>) {
+    /// Sets dotted `key` to `x`, with `comment` after it in place of the value's old comment
+    /// (tables are created as needed). An inline table on the key path (`accessories = { ... }`)
+    /// cannot hold a comment after one of its values, so it becomes a standard table with the
+    /// same keys and values. A key path through something that is not a table is an error
+    /// naming the key.
+    pub fn set(&mut self, key: &str, x: f64, comment: Option<&str>) -> Result<(), ParamError> {
         let parts: Vec<&str> = key.split('.').collect();
         let mut table: &mut Table = self.doc.as_table_mut();
         for part in &parts[..parts.len() - 1] {
@@ -165,43 +179,26 @@ impl Doc {
                 t.set_implicit(false);
                 table.insert(part, Item::Table(t));
             }
-            table = table[part].as_table_mut().expect("a table on the key path");
+            if let Some(inline) = table[part].as_inline_table() {
+                let t = inline.clone().into_table();
+                table.insert(part, Item::Table(t));
+            }
+            table = table[part]
+                .as_table_mut()
+                .ok_or_else(|| ParamError::NotATable {
+                    file: self.file.clone(),
+                    key: key.to_string(),
+                    table: part.to_string(),
+                })?;
         }
         let last = parts[parts.len() - 1];
-        // The value's earlier provenance is kept after the calibration note ("prior: ..."), so
-        // the estimate it replaced and its source stay readable; a rerun keeps the first prior.
-        let prior = table.get(last).and_then(|i| {
-            let v = i.as_value()?;
-            let old = v
-                .decor()
-                .suffix()
-                .and_then(|s| s.as_str())
-                .unwrap_or("")
-                .trim()
-                .trim_start_matches('#')
-                .trim()
-                .to_string();
-            let old = match old.find("prior: ") {
-                Some(i) if old.starts_with("calibrated:") => old[i + 7..].to_string(),
-                _ if old.starts_with("calibrated:") => String::new(),
-                _ => {
-                    let mut bare = v.clone();
-                    bare.decor_mut().clear();
-                    format!("{} ({old})", bare.to_string().trim())
-                }
-            };
-            (!old.is_empty()).then_some(old)
-        });
         table[last] = value(round_sig(x, SIGNIFICANT_DIGITS));
         if let Some(c) = comment {
-            let text = match prior {
-                Some(p) => format!("   # {c}; prior: {p}"),
-                None => format!("   # {c}"),
-            };
             if let Some(v) = table[last].as_value_mut() {
-                v.decor_mut().set_suffix(text);
+                v.decor_mut().set_suffix(format!("   # {c}"));
             }
         }
+        Ok(())
     }
 
     /// The edited text.
@@ -220,28 +217,71 @@ mod tests {
         let mut d = Doc::parse("t.toml", text).unwrap();
         assert_eq!(d.get("a.y", 0.0).unwrap(), 2.0);
         assert_eq!(d.get("b.z", 7.0).unwrap(), 7.0);
-        d.set("a.y", 3.5, Some("calibrated: test"));
-        d.set("b.z", 0.25, Some("calibrated: new table"));
+        d.set("a.y", 3.5, Some("calibrated: test; prior: p.toml"))
+            .unwrap();
+        d.set("b.z", 0.25, Some("calibrated: new table")).unwrap();
         let out = d.text();
         assert!(out.contains("x = 1.0   # keep me"), "{out}");
         assert!(
-            out.contains("y = 3.5   # calibrated: test; prior: 2"),
+            out.contains("y = 3.5   # calibrated: test; prior: p.toml"),
             "{out}"
         );
         assert!(out.contains("[b]"), "{out}");
         let mut back = Doc::parse("t.toml", &out).unwrap();
         assert_eq!(back.get("b.z", 0.0).unwrap(), 0.25);
-        // a rerun keeps the first prior, and the old estimate's own comment travels with it
-        back.set("a.y", 1.234567, Some("calibrated: again"));
-        back.set("a.x", 9.0, Some("calibrated: x"));
+        // a rerun replaces the note (the prior lives in its own file, not in the comment), and
+        // a value set without a note loses its old one
+        back.set("a.y", 1.234567, Some("calibrated: again"))
+            .unwrap();
+        back.set("a.x", 9.0, None).unwrap();
         let again = back.text();
         assert!(
-            again.contains("y = 1.235   # calibrated: again; prior: 2"),
+            again.contains("y = 1.235   # calibrated: again\n"),
             "{again}"
         );
+        assert!(again.contains("x = 9.0\n"), "{again}");
+        assert!(!again.contains("keep me"), "{again}");
+    }
+
+    #[test]
+    fn inline_tables_on_the_key_path_become_tables_that_hold_the_note() {
+        let text = "[engine]\nidle_rpm = 700.0\naccessories = { fan_power_w = 4.0, constant_power_w = 5000.0 }\n";
+        let mut d = Doc::parse("v.toml", text).unwrap();
+        assert_eq!(
+            d.get("engine.accessories.constant_power_w", 0.0).unwrap(),
+            5000.0
+        );
+        d.set(
+            "engine.accessories.constant_power_w",
+            19030.0,
+            Some("calibrated: test"),
+        )
+        .unwrap();
+        let out = d.text();
         assert!(
-            again.contains("x = 9.0   # calibrated: x; prior: 1.0 (keep me)"),
-            "{again}"
+            out.contains("constant_power_w = 19030.0   # calibrated: test"),
+            "{out}"
+        );
+        let back = Doc::parse("v.toml", &out).unwrap();
+        assert_eq!(
+            back.get("engine.accessories.fan_power_w", 0.0).unwrap(),
+            4.0
+        );
+        assert_eq!(back.get("engine.idle_rpm", 0.0).unwrap(), 700.0);
+        assert_eq!(
+            back.get("engine.accessories.constant_power_w", 0.0)
+                .unwrap(),
+            19030.0
+        );
+        // a value where a table should be is an error naming the key, not a panic
+        let mut d = Doc::parse("v.toml", "engine = 5\n").unwrap();
+        let e = d
+            .set("engine.accessories.constant_power_w", 1.0, None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("v.toml") && e.contains("engine.accessories.constant_power_w"),
+            "{e}"
         );
     }
 

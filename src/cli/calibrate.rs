@@ -1,5 +1,6 @@
-//! `tracksim calibrate`: reruns the fit of the five calibrated parameters against Table 1 and
-//! writes the calibrated vehicle and course files with a fit report.
+//! `tracksim calibrate`: reruns the fit of the five calibrated parameters against Table 1, from
+//! the estimate set (calibration/prior.toml), and writes the calibrated vehicle and course files
+//! with a fit report.
 
 use std::path::{Path, PathBuf};
 
@@ -11,10 +12,11 @@ use super::{print_json, VehicleSource};
 use crate::analysis::performance::max_speed_kph;
 use crate::calib::diagnose::{diagnose, Diagnosis, MARGINAL_MAX_TARGET_KPH};
 use crate::calib::params::{FileKind, Param, PARAMS};
-use crate::calib::{fit, summary, ErrorSummary, FitResult, Inputs, Model};
+use crate::calib::{fit, summary, ErrorSummary, FitResult, Inputs, Model, Prior};
 use crate::course::builtin::MUNSON;
 use crate::quasi::paper::table1;
 use crate::sim::files::driver_file::PID_FOLLOWER_TOML;
+use crate::vehicle::hull::surface::SurfaceKind;
 use crate::vehicle::model::Vehicle;
 use drivers::TuningRule;
 
@@ -24,6 +26,10 @@ pub struct CalibrateArgs {
     /// Course file to calibrate (segment TOML). Default: the embedded Munson stand-in.
     #[arg(long, value_name = "FILE")]
     pub course_file: Option<PathBuf>,
+    /// The estimate set the fit starts from: one table per parameter with its value and
+    /// reasoning. Default: the embedded calibration/prior.toml.
+    #[arg(long, value_name = "FILE")]
+    pub prior: Option<PathBuf>,
     /// Directory for the calibrated vehicle file, course file and fit report (fit-report.md).
     #[arg(long, default_value = "calibration", value_name = "DIR")]
     pub out: PathBuf,
@@ -60,8 +66,11 @@ struct ParamReport {
     fitted: f64,
 }
 
-fn comment(p: &Param) -> String {
-    format!("calibrated: against {} (tracksim calibrate)", p.against)
+fn comment(p: &Param, prior: &str) -> String {
+    format!(
+        "calibrated: against {} (tracksim calibrate); prior: {prior}",
+        p.against
+    )
 }
 
 fn write(path: &Path, text: &str) -> anyhow::Result<()> {
@@ -71,6 +80,85 @@ fn write(path: &Path, text: &str) -> anyhow::Result<()> {
     }
     crate::files::write_replacing(path, text.as_bytes())
         .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+}
+
+/// Where the calibrated files go: `--out DIR` (named as the inputs) and, with `--in-place`, the
+/// input files themselves.
+#[derive(Debug, Clone, PartialEq)]
+struct Destinations {
+    out: PathBuf,
+    vehicle_name: String,
+    course_name: String,
+    in_place: Option<(PathBuf, PathBuf)>,
+}
+
+/// The file name of `source` (an embedded default's name without its `<embedded ...>`), or
+/// `fallback`.
+fn output_name(source: &str, fallback: &str) -> String {
+    let name = Path::new(source)
+        .file_name()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| fallback.into());
+    name.trim_start_matches("<embedded ")
+        .trim_end_matches('>')
+        .to_string()
+}
+
+impl Destinations {
+    /// The destinations of a run, checked before the fit: with `--in-place` both input files
+    /// must exist where they will be written.
+    fn new(vehicle: &VehicleSource, args: &CalibrateArgs, inputs: &Inputs) -> anyhow::Result<Self> {
+        let in_place = if args.in_place {
+            let vpath = if vehicle.is_embedded() {
+                PathBuf::from("vehicles/bradley-m2a2.toml")
+            } else {
+                PathBuf::from(&vehicle.name)
+            };
+            let cpath = match &args.course_file {
+                Some(p) => p.clone(),
+                None => PathBuf::from(MUNSON.0),
+            };
+            for (p, kind) in [(&vpath, FileKind::Vehicle), (&cpath, FileKind::Course)] {
+                if !p.exists() {
+                    anyhow::bail!("--in-place: {} ({kind:?} file) not found; run from the repository root or pass the file", p.display());
+                }
+            }
+            Some((vpath, cpath))
+        } else {
+            None
+        };
+        Ok(Self {
+            out: args.out.clone(),
+            vehicle_name: output_name(&inputs.vehicle.0, "vehicle.toml"),
+            course_name: output_name(&inputs.course.0, "course.toml"),
+            in_place,
+        })
+    }
+
+    /// The calibrated vehicle file in the output folder.
+    fn out_vehicle(&self) -> PathBuf {
+        self.out.join(&self.vehicle_name)
+    }
+
+    /// Writes the calibrated vehicle and course texts into the output folder; their paths.
+    fn write_out(&self, vehicle: &str, course: &str) -> anyhow::Result<Vec<String>> {
+        let mut written = Vec::new();
+        for (name, text) in [(&self.vehicle_name, vehicle), (&self.course_name, course)] {
+            let p = self.out.join(name);
+            write(&p, text)?;
+            written.push(p.display().to_string());
+        }
+        Ok(written)
+    }
+
+    /// With `--in-place`, writes them over the input files too.
+    fn write_in_place(&self, vehicle: &str, course: &str) -> anyhow::Result<()> {
+        if let Some((vpath, cpath)) = &self.in_place {
+            write(vpath, vehicle)?;
+            write(cpath, course)?;
+        }
+        Ok(())
+    }
 }
 
 /// Runs the command.
@@ -88,44 +176,33 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
         vehicle: (vehicle.name.clone(), vehicle.text.clone()),
         course,
     };
+    let dest = Destinations::new(vehicle, args, &inputs)?;
+    let prior = match &args.prior {
+        Some(p) => Prior::load(p)?,
+        None => Prior::embedded(),
+    };
+    let note = |p: &Param| comment(p, &prior.file);
     let paper = table1();
     let threads = crate::parallel::threads_or_default(args.threads);
     let mut model = Model::new(&inputs, &paper, threads);
+    // Every key must read and take its calibrated value with its note before the fit starts,
+    // so a file problem is found in a second, not after the fit.
+    model.current()?;
+    model.texts(&prior.values, Some(&note))?;
     let bar = indicatif::ProgressBar::new_spinner();
     bar.set_message(
         "fitting grade and radius scales, accessory load and running-gear loss against Table 1",
     );
     bar.enable_steady_tick(std::time::Duration::from_millis(200));
-    let result = fit(&mut model);
+    let result = fit(&mut model, prior.values);
     bar.finish_and_clear();
     let result: FitResult = result?;
-    let (vt, ct) = model.texts(&result.fitted, Some(&comment))?;
+    let (vt, ct) = model.texts(&result.fitted, Some(&note))?;
     let v = Vehicle::load(&inputs.vehicle.0, &vt)?;
-    let paved = v.surface("dry_paved")?;
+    let paved = v.surface(SurfaceKind::DryPaved)?;
     let top = max_speed_kph(&v, 0.0, &paved);
     let errors = summary(&result.evaluation.rows, &paper);
-    let vname = Path::new(&inputs.vehicle.0)
-        .file_name()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_else(|| "vehicle.toml".into());
-    let cname = Path::new(&inputs.course.0)
-        .file_name()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_else(|| "course.toml".into());
-    let vname = vname
-        .trim_start_matches("<embedded ")
-        .trim_end_matches('>')
-        .to_string();
-    let cname = cname
-        .trim_start_matches("<embedded ")
-        .trim_end_matches('>')
-        .to_string();
-    let mut written = Vec::new();
-    for (name, text) in [(&vname, &vt), (&cname, &ct)] {
-        let p = args.out.join(name);
-        write(&p, text)?;
-        written.push(p.display().to_string());
-    }
+    let written = dest.write_out(&vt, &ct)?;
     let parameters: Vec<ParamReport> = PARAMS
         .iter()
         .enumerate()
@@ -153,7 +230,7 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
     let speeds = parse_speeds(TABLE1_SPEEDS).expect("the Table 1 speeds parse");
     let command = format!(
         "tracksim --vehicle {} tune --speeds {TABLE1_SPEEDS} --rule {}",
-        args.out.join(&vname).display(),
+        dest.out_vehicle().display(),
         TuningRule::default().name()
     );
     let (_, dtext, _) = tuned_driver(
@@ -169,26 +246,7 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
     let md = markdown(&rep);
     let rp = args.out.join("fit-report.md");
     write(&rp, &md)?;
-    if args.in_place {
-        let vpath = if vehicle.is_embedded() {
-            PathBuf::from("vehicles/bradley-m2a2.toml")
-        } else {
-            PathBuf::from(&vehicle.name)
-        };
-        let cpath = match &args.course_file {
-            Some(p) => p.clone(),
-            None => PathBuf::from(MUNSON.0),
-        };
-        for (p, text, kind) in [
-            (vpath, &vt, FileKind::Vehicle),
-            (cpath, &ct, FileKind::Course),
-        ] {
-            if !p.exists() {
-                anyhow::bail!("--in-place: {} ({kind:?} file) not found; run from the repository root or pass the file", p.display());
-            }
-            write(&p, text)?;
-        }
-    }
+    dest.write_in_place(&vt, &ct)?;
     if args.json {
         let mut rep = rep;
         rep.written.push(rp.display().to_string());
@@ -283,4 +341,107 @@ fn diagnosis_markdown(d: &Diagnosis) -> String {
          missing turning moment or turning.\n",
     );
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    fn args(extra: &[&str]) -> CalibrateArgs {
+        #[derive(Parser)]
+        struct Cli {
+            #[command(flatten)]
+            args: CalibrateArgs,
+        }
+        let mut argv = vec!["calibrate"];
+        argv.extend_from_slice(extra);
+        Cli::parse_from(argv).args
+    }
+
+    #[test]
+    fn out_and_in_place_write_the_calibrated_files_where_they_belong() {
+        let dir = tempfile::tempdir().unwrap();
+        let vfile = dir.path().join("my-vehicle.toml");
+        let cfile = dir.path().join("my-course.toml");
+        std::fs::write(&vfile, "old vehicle").unwrap();
+        std::fs::write(&cfile, "old course").unwrap();
+        let out = dir.path().join("fit");
+        let a = args(&[
+            "--course-file",
+            cfile.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--in-place",
+        ]);
+        let vehicle = VehicleSource {
+            name: vfile.display().to_string(),
+            text: "old vehicle".into(),
+        };
+        let inputs = Inputs {
+            vehicle: (vehicle.name.clone(), vehicle.text.clone()),
+            course: (cfile.display().to_string(), "old course".into()),
+        };
+        let d = Destinations::new(&vehicle, &a, &inputs).unwrap();
+        let written = d.write_out("new vehicle", "new course").unwrap();
+        assert_eq!(
+            written,
+            [
+                out.join("my-vehicle.toml").display().to_string(),
+                out.join("my-course.toml").display().to_string()
+            ]
+        );
+        assert_eq!(d.out_vehicle(), out.join("my-vehicle.toml"));
+        assert_eq!(std::fs::read_to_string(&vfile).unwrap(), "old vehicle");
+        d.write_in_place("new vehicle", "new course").unwrap();
+        for (p, t) in [
+            (&vfile, "new vehicle"),
+            (&cfile, "new course"),
+            (&out.join("my-vehicle.toml"), "new vehicle"),
+            (&out.join("my-course.toml"), "new course"),
+        ] {
+            assert_eq!(std::fs::read_to_string(p).unwrap(), t, "{}", p.display());
+        }
+        // without --in-place the inputs stay as they are
+        let a = args(&["--out", out.to_str().unwrap()]);
+        let d = Destinations::new(&vehicle, &a, &inputs).unwrap();
+        assert_eq!(d.in_place, None);
+        // the embedded defaults keep their repository names
+        let embedded = VehicleSource::from_arg(None).unwrap();
+        let inputs = Inputs {
+            vehicle: (embedded.name.clone(), embedded.text.clone()),
+            course: (MUNSON.0.to_string(), MUNSON.1.to_string()),
+        };
+        let d = Destinations::new(&embedded, &a, &inputs).unwrap();
+        assert_eq!(
+            (d.vehicle_name.as_str(), d.course_name.as_str()),
+            ("bradley-m2a2.toml", "munson.toml")
+        );
+    }
+
+    #[test]
+    fn a_missing_in_place_file_is_an_error_before_the_fit() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("gone.toml");
+        let a = args(&["--course-file", missing.to_str().unwrap(), "--in-place"]);
+        let vehicle = VehicleSource::from_arg(None).unwrap();
+        let inputs = Inputs {
+            vehicle: (vehicle.name.clone(), vehicle.text.clone()),
+            course: (missing.display().to_string(), String::new()),
+        };
+        let e = Destinations::new(&vehicle, &a, &inputs)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("--in-place") && e.contains("gone.toml"), "{e}");
+    }
+
+    #[test]
+    fn the_note_names_the_prior_file() {
+        let c = comment(&PARAMS[2], "calibration/prior.toml");
+        assert!(
+            c.starts_with("calibrated: against Table 1")
+                && c.ends_with("; prior: calibration/prior.toml"),
+            "{c}"
+        );
+    }
 }

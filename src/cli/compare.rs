@@ -275,7 +275,7 @@ pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
     }
     let driver = Arc::new(super::lap::load_driver(args.driver.as_deref())?);
     let threads = crate::parallel::threads_or_default(args.threads);
-    let surface = v.surface(&v.default_surface)?;
+    let surface = v.surface(v.default_surface)?;
     let tq = std::time::Instant::now();
     let model = QuasiModel::for_targets(&v, &surface, &course, &targets, threads)?;
     let quasi = quasi_table(&model, &course, &targets, Start::Standing)?;

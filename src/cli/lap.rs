@@ -64,6 +64,12 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
     if args.laps == 0 {
         anyhow::bail!("--laps must be at least 1");
     }
+    if !(args.speed_kph.is_finite() && args.speed_kph > 0.0) {
+        anyhow::bail!(
+            "--speed-kph must be a positive speed, found {}",
+            args.speed_kph
+        );
+    }
     let opts = LapOptions {
         laps: args.laps,
         driver: std::sync::Arc::new(load_driver(args.driver.as_deref())?),

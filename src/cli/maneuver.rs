@@ -4,7 +4,7 @@ use clap::Args;
 
 use super::record_run::{RecordTarget, RunRecorder};
 use super::{print_json, VehicleSource};
-use crate::sim::maneuver::{run_maneuver, ManeuverOptions, ManeuverReport};
+use crate::sim::maneuver::{run_maneuver, ManeuverError, ManeuverOptions, ManeuverReport};
 use crate::vehicle::model::Vehicle;
 
 /// Options of `tracksim maneuver`.
@@ -40,10 +40,22 @@ pub fn run(vehicle: &VehicleSource, args: &ManeuverArgs) -> anyhow::Result<()> {
     if !(args.dt_ms.is_finite() && args.dt_ms > 0.0 && args.dt_ms <= 20.0) {
         anyhow::bail!("--dt-ms must be in (0, 20] ms, found {}", args.dt_ms);
     }
-    let surface = args
-        .surface
-        .clone()
-        .unwrap_or_else(|| v.default_surface.clone());
+    if !(args.speed_kph.is_finite() && args.speed_kph > 0.0) {
+        anyhow::bail!(
+            "--speed-kph must be a positive speed, found {}",
+            args.speed_kph
+        );
+    }
+    if !(args.radius_m.is_finite() && args.radius_m > 0.0) {
+        anyhow::bail!(
+            "--radius-m must be a positive radius, found {}",
+            args.radius_m
+        );
+    }
+    let surface = match &args.surface {
+        Some(name) => v.surface_named(name)?,
+        None => v.default_surface,
+    };
     let opts = ManeuverOptions {
         dt_s: args.dt_ms * 1e-3,
         ..ManeuverOptions::default()
@@ -59,7 +71,7 @@ pub fn run(vehicle: &VehicleSource, args: &ManeuverArgs) -> anyhow::Result<()> {
         &v,
         args.speed_kph,
         args.radius_m,
-        &surface,
+        surface,
         &opts,
         &mut |sim, s, d| rec.step(sim, s, d, 0.0),
     );
@@ -68,7 +80,12 @@ pub fn run(vehicle: &VehicleSource, args: &ManeuverArgs) -> anyhow::Result<()> {
     }
     // Finish the recording first, so a failed run still leaves what it recorded.
     let written = rec.finish()?;
-    let rep = result?;
+    let rep = result.map_err(|e| match e {
+        ManeuverError::RadiusNotReached { .. } => {
+            anyhow::anyhow!("{e} (see `tracksim steady --radius-m`)")
+        }
+        e => e.into(),
+    })?;
     if args.rrd.is_some() && !args.json {
         println!("recorded: {written}");
     }

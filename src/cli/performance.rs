@@ -63,8 +63,8 @@ pub fn run_performance(vehicle: &VehicleSource, args: &PerformanceArgs) -> anyho
     let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
     // a bad plot folder fails before the sweeps run
     let plot_dir = args.plots.as_deref().map(plot_dir).transpose()?;
-    let rep = performance(&v, &args.surface, args.sweep_speed_kph, &GRADES_PCT, 1e-3)
-        .map_err(anyhow::Error::msg)?;
+    let surface = v.surface_named(&args.surface)?;
+    let rep = performance(&v, surface, args.sweep_speed_kph, &GRADES_PCT, 1e-3)?;
     let plots = match plot_dir {
         Some(dir) => write_performance_plots(&dir, &rep)?,
         None => Vec::new(),
@@ -102,11 +102,11 @@ fn print_performance(r: &PerformanceReport) {
 /// Runs `tracksim steady`.
 pub fn run_steady(vehicle: &VehicleSource, args: &SteadyArgs) -> anyhow::Result<()> {
     let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
-    let name = args
-        .surface
-        .clone()
-        .unwrap_or_else(|| v.default_surface.clone());
-    let surface = v.surface(&name)?;
+    let name = match &args.surface {
+        Some(n) => v.surface_named(n)?,
+        None => v.default_surface,
+    };
+    let surface = v.surface(name)?;
     let r = args.radius_m.unwrap_or(f64::INFINITY);
     let p = steady_point(
         &v,

@@ -75,7 +75,7 @@ pub fn run(vehicle: &VehicleSource, args: &QuasiArgs) -> anyhow::Result<()> {
     let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
     let course = args.course.load()?;
     let speeds: Vec<f64> = args.speeds.0.clone();
-    let surface = v.surface(&v.default_surface)?;
+    let surface = v.surface(v.default_surface)?;
     let threads = crate::parallel::threads_or_default(args.threads);
     let mut model = QuasiModel::for_targets(&v, &surface, &course, &speeds, threads)?;
     if let Some(g) = args.turn_limit_g {

@@ -7,17 +7,46 @@ use serde::Serialize;
 
 use super::audit::EnergyAudit;
 use super::files::driver_file::DriverFile;
-use super::maneuver::{ManeuverError, StepHook};
+use super::maneuver::StepHook;
 use super::pace::RealtimePacer;
 use super::pedals::PedalCrossings;
-use super::relay::{robust_speed_loop_gains, UltimateGain};
-use super::run::{driver_steps, Simulation};
+use super::relay::{robust_speed_loop_gains, RelayError, UltimateGain};
+use super::run::{driver_steps, SimError, Simulation};
 use super::state::idx;
 use crate::course::Course;
 use crate::units::{kph_to_mps, mps_to_kph};
+use crate::validate::SpecError;
 use crate::vehicle::hull::resistance::Grade;
 use crate::vehicle::hull::Ground;
 use crate::vehicle::model::Vehicle;
+
+/// Why a lap could not be driven.
+#[derive(Debug, thiserror::Error)]
+pub enum LapError {
+    /// The simulation ended early.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// The speed loop could not be measured.
+    #[error(transparent)]
+    Relay(#[from] RelayError),
+    /// The vehicle file's default surface is missing.
+    #[error(transparent)]
+    Surface(#[from] SpecError),
+    /// The target speed is not a positive number.
+    #[error("the target speed must be a positive speed in km/h, found {target_kph}")]
+    TargetSpeed {
+        /// The target speed, km/h.
+        target_kph: f64,
+    },
+    /// The run-in ended before the start line (a closed course) or the start (an open one).
+    #[error("the vehicle never reached the start line ({driven_m:.0} m driven in {time_s:.0} s)")]
+    NoStart {
+        /// Distance driven, m.
+        driven_m: f64,
+        /// Time driven, s.
+        time_s: f64,
+    },
+}
 
 /// Lap settings.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,7 +93,7 @@ impl LapOptions {
         vehicle: &Vehicle,
         level: Ground,
         target_kph: f64,
-    ) -> Result<SpeedLoopReport, ManeuverError> {
+    ) -> Result<SpeedLoopReport, LapError> {
         let (given, source) = match self.speed_loop {
             Some(ug) => (Some(ug), SpeedLoopSource::Given),
             None => match self.driver.ultimate_gain_at(target_kph) {
@@ -180,15 +209,11 @@ pub fn run_lap(
     target_kph: f64,
     opts: &LapOptions,
     hook: &mut StepHook<'_>,
-) -> Result<LapReport, ManeuverError> {
+) -> Result<LapReport, LapError> {
     if !(target_kph.is_finite() && target_kph > 0.0) {
-        return Err(ManeuverError::Infeasible(format!(
-            "--speed-kph must be a positive speed, found {target_kph}"
-        )));
+        return Err(LapError::TargetSpeed { target_kph });
     }
-    let surface = vehicle
-        .surface(&vehicle.default_surface)
-        .map_err(|e| ManeuverError::Infeasible(e.to_string()))?;
+    let surface = vehicle.surface(vehicle.default_surface)?;
     let level = Ground {
         grade: Grade::LEVEL,
         surface,
@@ -279,10 +304,10 @@ pub fn run_lap(
         k += 1;
     }
     let Some((t0, y0, ke0)) = measuring else {
-        return Err(ManeuverError::Infeasible(format!(
-            "the vehicle never reached the start line ({:.0} m driven in {:.0} s)",
-            progress, sim.state.t
-        )));
+        return Err(LapError::NoStart {
+            driven_m: progress,
+            time_s: sim.state.t,
+        });
     };
     let completed = progress >= measure_from + measure_len - 1e-6;
     let dist = (progress - measure_from).max(0.0);

@@ -11,6 +11,9 @@ use super::relay::{speed_loop_gains, RelayError, UltimateGain};
 use super::run::{driver_steps, SimError, Simulation};
 use super::state::idx;
 use crate::units::{kph_to_mps, mps_to_kph};
+use crate::validate::SpecError;
+use crate::vehicle::hull::resistance::Grade;
+use crate::vehicle::hull::surface::SurfaceKind;
 use crate::vehicle::hull::Ground;
 use crate::vehicle::model::Vehicle;
 
@@ -91,8 +94,8 @@ pub struct ManeuverReport {
     pub speed_kph: f64,
     /// Set radius, m.
     pub radius_m: f64,
-    /// Surface name.
-    pub surface: String,
+    /// Surface.
+    pub surface: SurfaceKind,
     /// Radius of the circle fitted to the path over the second half of the hold, m.
     pub achieved_radius_m: f64,
     /// Mean speed over the second half of the hold, km/h.
@@ -124,6 +127,32 @@ pub enum ManeuverError {
     /// The speed loop could not be measured.
     #[error(transparent)]
     Relay(#[from] RelayError),
+    /// The vehicle file has no such surface.
+    #[error(transparent)]
+    Surface(#[from] SpecError),
+    /// The set speed is not a positive number.
+    #[error("the set speed must be a positive speed in km/h, found {speed_kph}")]
+    SetSpeed {
+        /// The set speed, km/h.
+        speed_kph: f64,
+    },
+    /// The set radius is not a positive number.
+    #[error("the set radius must be a positive radius in m, found {radius_m}")]
+    SetRadius {
+        /// The set radius, m.
+        radius_m: f64,
+    },
+    /// The set radius is tighter than the vehicle turns at the set speed.
+    #[error(
+        "the set radius of {radius_m} m was not reached at {speed_kph} km/h: it is below what \
+         the vehicle can turn at that speed"
+    )]
+    RadiusNotReached {
+        /// The set radius, m.
+        radius_m: f64,
+        /// The set speed, km/h.
+        speed_kph: f64,
+    },
     /// The request is outside what the vehicle can do.
     #[error("{0}")]
     Infeasible(String),
@@ -137,25 +166,19 @@ pub fn run_maneuver(
     vehicle: &Vehicle,
     speed_kph: f64,
     radius_m: f64,
-    surface: &str,
+    surface: SurfaceKind,
     opts: &ManeuverOptions,
     hook: &mut StepHook<'_>,
 ) -> Result<ManeuverReport, ManeuverError> {
     if !(speed_kph.is_finite() && speed_kph > 0.0) {
-        return Err(ManeuverError::Infeasible(format!(
-            "--speed-kph must be a positive speed, found {speed_kph}"
-        )));
+        return Err(ManeuverError::SetSpeed { speed_kph });
     }
     if !(radius_m.is_finite() && radius_m > 0.0) {
-        return Err(ManeuverError::Infeasible(format!(
-            "--radius-m must be a positive radius, found {radius_m}"
-        )));
+        return Err(ManeuverError::SetRadius { radius_m });
     }
-    let surf = vehicle
-        .surface(surface)
-        .map_err(|e| ManeuverError::Infeasible(e.to_string()))?;
+    let surf = vehicle.surface(surface)?;
     let ground = Ground {
-        grade: crate::vehicle::hull::resistance::Grade::LEVEL,
+        grade: Grade::LEVEL,
         surface: surf,
     };
     let v_set = kph_to_mps(speed_kph);
@@ -255,10 +278,10 @@ pub fn run_maneuver(
     let enter_t = enter_t
         .ok_or_else(|| ManeuverError::Infeasible("the maneuver never started its turn".into()))?;
     if hold_n == 0 || turn_fuel_kgps.is_nan() {
-        return Err(ManeuverError::Infeasible(format!(
-            "the set radius of {radius_m} m was not reached at {speed_kph} km/h: it is below \
-             what the vehicle can turn at that speed (see `tracksim steady --radius-m`)"
-        )));
+        return Err(ManeuverError::RadiusNotReached {
+            radius_m,
+            speed_kph,
+        });
     }
     // straight fuel: the settle window just before the entry
     let fuel_near = |t: f64| {
@@ -276,7 +299,7 @@ pub fn run_maneuver(
     Ok(ManeuverReport {
         speed_kph,
         radius_m,
-        surface: surface.to_string(),
+        surface,
         achieved_radius_m: fit_circle_radius(&hold_path).unwrap_or(f64::NAN),
         steady_speed_kph: mps_to_kph(hold_speed_sum / hold_n as f64),
         fuel_rate_straight_lph: straight_kgps * 3600.0 / density,

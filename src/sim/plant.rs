@@ -42,8 +42,8 @@ pub struct StepSignals {
     pub stroke: [f64; 2],
     /// Stroke rates, 1/s.
     pub stroke_rate: [f64; 2],
-    /// Allocation limit flag (0 none, 1 speed yielded, 2 steering yielded).
-    pub stroke_limit: u8,
+    /// Where the stroke allocation cut a request (recorded as [`StrokeLimit::code`]).
+    pub stroke_limit: StrokeLimit,
     /// True when the range changed this step.
     pub shifted: bool,
     /// Scheduled engine speed, rad/s.
@@ -266,11 +266,7 @@ impl<'v> Plant<'v> {
             range: out.range,
             stroke: out.e,
             stroke_rate: out.e_rate,
-            stroke_limit: match out.limit {
-                StrokeLimit::None => 0,
-                StrokeLimit::SpeedYielded => 1,
-                StrokeLimit::SteeringYielded => 2,
-            },
+            stroke_limit: out.limit,
             shifted: out.shifted,
             engine_cmd_radps: w_cmd,
             engine_radps: w,

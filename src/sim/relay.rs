@@ -157,7 +157,7 @@ pub fn speed_loop_gains(
 
 /// Grades (fractions) of the relay tests behind one schedule entry: level and climbs up to 6 %,
 /// covering the Munson stand-in's -1.4 ... +1.7 % and its 4.7 % hill (courses/munson.toml) and
-/// the calibrated course's grades (x3.58, calibration/munson.toml: most climbs within 6 %). With
+/// the calibrated course's grades (x3.58, courses/munson.toml: most climbs within 6 %). With
 /// only 0/+1/+2 % the calibrated vehicle's gains at 35-40 km/h came from a level-road regime and
 /// the lap oscillated on the calibrated climbs (±2 km/h at 35 km/h).
 pub const TUNE_GRADES: [f64; 5] = [0.0, 0.01, 0.02, 0.04, 0.06];

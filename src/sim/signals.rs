@@ -129,7 +129,7 @@ pub fn fill_row(
         s.op.sprocket_ratio[0],
         s.op.sprocket_ratio[1],
         s.op.losses.total_w() * k,
-        s.stroke_limit as f64,
+        f64::from(s.stroke_limit.code()),
         s.sprocket_radps[0],
         s.sprocket_radps[1],
         s.sprocket_nm[0] * k,

@@ -9,7 +9,7 @@ use super::engine::fuel_response::FuelResponseSpec;
 use super::engine::Engine;
 use super::hull::resistance::Resistance;
 use super::hull::steering::Steering;
-use super::hull::surface::Surface;
+use super::hull::surface::{Surface, SurfaceKind};
 use super::hull::HullSpec;
 use super::parts_spec::PlantPartsSpec;
 use super::transmission::controller::RangeSchedule;
@@ -42,10 +42,10 @@ pub struct Vehicle {
     pub steering: Steering,
     /// Rolling, grade and aerodynamic resistance.
     pub resistance: Resistance,
-    /// Surfaces by name.
-    pub surfaces: BTreeMap<String, Surface>,
-    /// Name of the default surface.
-    pub default_surface: String,
+    /// Surfaces by kind.
+    pub surfaces: BTreeMap<SurfaceKind, Surface>,
+    /// The default surface (`resistance.surface`; the file is checked to have it).
+    pub default_surface: SurfaceKind,
     /// Hull constants.
     pub hull: HullSpec,
     /// Drivetrain inertias and geometry.
@@ -88,7 +88,7 @@ impl Vehicle {
             schedule,
             steering,
             resistance,
-            default_surface: parts.resistance.surface.clone(),
+            default_surface: parts.resistance.surface,
             surfaces: parts.surfaces,
             hull: core.hull,
             drivetrain,
@@ -100,17 +100,39 @@ impl Vehicle {
         Self::load(BRADLEY_M2A2_NAME, BRADLEY_M2A2_TOML)
     }
 
-    /// The surface called `name`, or an error listing the known ones.
-    pub fn surface(&self, name: &str) -> Result<Surface, SpecError> {
-        self.surfaces.get(name).copied().ok_or_else(|| {
+    /// The surfaces the vehicle file has, by name, comma-separated.
+    fn surface_names(&self) -> String {
+        let names: Vec<&str> = self.surfaces.keys().map(|k| k.name()).collect();
+        names.join(", ")
+    }
+
+    /// The coefficients of surface `kind`, or an error listing the file's surfaces.
+    pub fn surface(&self, kind: SurfaceKind) -> Result<Surface, SpecError> {
+        self.surfaces.get(&kind).copied().ok_or_else(|| {
             Checker::new(&self.file).error(
                 "surfaces",
                 format!(
-                    "unknown surface `{name}`; known surfaces: {}",
-                    self.surfaces.keys().cloned().collect::<Vec<_>>().join(", ")
+                    "has no [surfaces.{kind}] table; known surfaces: {}",
+                    self.surface_names()
                 ),
             )
         })
+    }
+
+    /// The surface called `name` (a command-line or report name), or an error listing the file's
+    /// surfaces.
+    pub fn surface_named(&self, name: &str) -> Result<SurfaceKind, SpecError> {
+        SurfaceKind::from_name(name)
+            .filter(|k| self.surfaces.contains_key(k))
+            .ok_or_else(|| {
+                Checker::new(&self.file).error(
+                    "surfaces",
+                    format!(
+                        "unknown surface `{name}`; known surfaces: {}",
+                        self.surface_names()
+                    ),
+                )
+            })
     }
 
     /// Sprocket pitch radius, m.
@@ -129,10 +151,11 @@ mod tests {
         assert_eq!(v.hull.mass_kg, 30100.0);
         assert!(v.surfaces.contains_key(&v.default_surface));
         assert!(v
-            .surface("no-such")
+            .surface_named("no-such")
             .unwrap_err()
             .to_string()
             .contains("secondary_road"));
+        assert_eq!(v.surface_named("grass").unwrap(), SurfaceKind::Grass);
     }
 
     #[test]

@@ -10,7 +10,9 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 use super::engine::EngineSpec;
-use super::hull::{resistance::ResistanceSpec, steering::SteeringSpec, surface::Surface};
+use super::hull::resistance::ResistanceSpec;
+use super::hull::steering::SteeringSpec;
+use super::hull::surface::{Surface, SurfaceKind};
 use crate::validate::{parse_toml, Checker, SpecError};
 
 /// The default vehicle file, embedded so a bare run works from any folder.
@@ -28,7 +30,7 @@ pub struct PlantPartsSpec {
     /// `[resistance]`.
     pub resistance: ResistanceSpec,
     /// `[surfaces.<name>]`, by name (sorted, so iteration is deterministic).
-    pub surfaces: BTreeMap<String, Surface>,
+    pub surfaces: BTreeMap<SurfaceKind, Surface>,
 }
 
 impl PlantPartsSpec {
@@ -53,11 +55,11 @@ impl PlantPartsSpec {
             return Err(c.error("surfaces", "needs at least one [surfaces.<name>] table"));
         }
         let sc = c.sub("surfaces");
-        for (name, s) in &self.surfaces {
-            s.validate(&sc.sub(name))?;
+        for (kind, s) in &self.surfaces {
+            s.validate(&sc.sub(kind.name()))?;
         }
         if !self.surfaces.contains_key(&self.resistance.surface) {
-            let names: Vec<&str> = self.surfaces.keys().map(String::as_str).collect();
+            let names: Vec<&str> = self.surfaces.keys().map(|k| k.name()).collect();
             return Err(c.sub("resistance").error(
                 "surface",
                 format!(
@@ -83,11 +85,12 @@ mod tests {
     #[test]
     fn embedded_default_parses_and_validates() {
         let p = PlantPartsSpec::embedded_default().unwrap();
-        assert_eq!(p.resistance.surface, "secondary_road");
+        assert_eq!(p.resistance.surface, SurfaceKind::SecondaryRoad);
         let s = p.default_surface().unwrap();
         assert_eq!(s.mu_lateral, 0.6); // [@est-surface-coefficients] default μ
         for name in ["dry_paved", "secondary_road", "hard_dirt", "grass"] {
-            assert!(p.surfaces.contains_key(name), "{name}");
+            let kind = SurfaceKind::from_name(name).unwrap();
+            assert!(p.surfaces.contains_key(&kind), "{name}");
         }
     }
 
@@ -112,11 +115,26 @@ mod tests {
     #[test]
     fn a_missing_surface_is_named() {
         let mut p = PlantPartsSpec::embedded_default().unwrap();
-        p.resistance.surface = "ice".into();
+        p.resistance.surface = SurfaceKind::Grass;
+        p.surfaces.remove(&SurfaceKind::Grass);
         let e = p.validate(&Checker::new("v.toml")).unwrap_err().to_string();
-        assert!(e.contains("resistance.surface") && e.contains("ice"), "{e}");
+        assert!(
+            e.contains("resistance.surface") && e.contains("grass"),
+            "{e}"
+        );
+        // a surface the model does not know is refused where the file names it
+        let text =
+            DEFAULT_VEHICLE_TOML.replace("surface = \"secondary_road\"", "surface = \"ice\"");
+        assert_ne!(text, DEFAULT_VEHICLE_TOML);
+        let e = PlantPartsSpec::from_toml("v.toml", &text)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("v.toml") && e.contains("surface") && e.contains("ice"),
+            "{e}"
+        );
         let mut p = PlantPartsSpec::embedded_default().unwrap();
-        p.surfaces.get_mut("grass").unwrap().mu_lateral = 2.0;
+        p.surfaces.get_mut(&SurfaceKind::Grass).unwrap().mu_lateral = 2.0;
         let e = p.validate(&Checker::new("v.toml")).unwrap_err().to_string();
         assert!(e.contains("surfaces.grass.mu_lateral"), "{e}");
     }

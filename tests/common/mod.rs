@@ -28,36 +28,21 @@ pub fn tracksim(args: &[&str]) -> std::process::Output {
         .expect("the tracksim binary runs")
 }
 
-/// The embedded vehicle with every calibrated value put back to the estimate it replaced: each
-/// `key = value   # calibrated: against Table 1 ...; prior: P (...)` line of the file
-/// becomes `key = P`. This is the estimate set the findings before the calibration were made
-/// on (the figure-5 regimes, the Pessen limit cycle), rebuilt from the file's own record of it.
+/// The embedded vehicle with every calibrated value put back to the estimate it replaced, from
+/// the estimate set's own file (calibration/prior.toml). This is the estimate set the findings
+/// before the calibration were made on (the figure-5 regimes, the Pessen limit cycle).
 pub fn estimate_vehicle() -> tracksim::vehicle::model::Vehicle {
-    const PRIOR: &str = "; prior: ";
+    use tracksim::calib::params::FileKind;
     // `tracksim calibrate`'s mark (the range-3 stroke end, calibrated to the top speed, belongs
     // to the estimate set and stays)
     const TABLE1: &str = "# calibrated: against Table 1";
-    let text: Vec<String> = BRADLEY_M2A2_TOML
-        .lines()
-        .map(|l| match (l.find(TABLE1), l.find(PRIOR)) {
-            (Some(_), Some(p)) => {
-                let key = l.split('=').next().expect("a key").trim();
-                let prior = l[p + PRIOR.len()..]
-                    .split_whitespace()
-                    .next()
-                    .expect("a prior value");
-                format!("{key} = {prior}")
-            }
-            _ => l.to_string(),
-        })
-        .collect();
+    let text = tracksim::calib::Prior::embedded()
+        .estimate_text(FileKind::Vehicle, BRADLEY_M2A2_NAME, BRADLEY_M2A2_TOML)
+        .expect("the estimates go into the vehicle file");
     assert!(
-        text.len() == BRADLEY_M2A2_TOML.lines().count() && !text.iter().any(|l| l.contains(TABLE1)),
+        text.lines().count() == BRADLEY_M2A2_TOML.lines().count() && !text.contains(TABLE1),
         "every calibrated value has a prior"
     );
-    tracksim::vehicle::model::Vehicle::load(
-        "vehicles/bradley-m2a2.toml (estimates)",
-        &text.join("\n"),
-    )
-    .expect("the estimate set loads")
+    tracksim::vehicle::model::Vehicle::load("vehicles/bradley-m2a2.toml (estimates)", &text)
+        .expect("the estimate set loads")
 }

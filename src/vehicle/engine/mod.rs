@@ -613,13 +613,13 @@ mod tests {
 
     #[test]
     fn calibrated_accessory_load_idles_above_the_estimated_band() {
-        // With the calibrated accessory load (calibration/bradley-m2a2.toml) the closed-throttle
+        // With the calibrated accessory load (vehicles/bradley-m2a2.toml) the closed-throttle
         // fuel at idle rises above the [@est-bsfc-targets] band of 4-6 L/h: a tension between the Table 1
         // fit and that estimate, stated here so a recalibration that removes it (or makes it
         // worse) is noticed.
         let s = PlantPartsSpec::from_toml(
-            "calibration/bradley-m2a2.toml",
-            include_str!("../../../calibration/bradley-m2a2.toml"),
+            "vehicles/bradley-m2a2.toml",
+            include_str!("../../../vehicles/bradley-m2a2.toml"),
         )
         .unwrap()
         .engine;

@@ -17,7 +17,7 @@
 
 use serde::Deserialize;
 
-use super::surface::Surface;
+use super::surface::{Surface, SurfaceKind};
 use crate::units::{G, MPS_PER_KPH};
 use crate::validate::{Checker, SpecError};
 
@@ -34,7 +34,7 @@ pub struct ResistanceSpec {
     /// Air density, kg/m³.
     pub air_density_kgpm3: f64,
     /// The surface (a `[surfaces.<name>]` table) used where the course names none.
-    pub surface: String,
+    pub surface: SurfaceKind,
 }
 
 impl ResistanceSpec {
@@ -44,11 +44,7 @@ impl ResistanceSpec {
         c.non_negative("c_rr0_pct", self.c_rr0_pct)?;
         c.non_negative("c_rr_slope_pct_per_kph", self.c_rr_slope_pct_per_kph)?;
         c.non_negative("cda_m2", self.cda_m2)?;
-        c.positive("air_density_kgpm3", self.air_density_kgpm3)?;
-        if self.surface.is_empty() {
-            return Err(c.error("surface", "must name a [surfaces.<name>] table"));
-        }
-        Ok(())
+        c.positive("air_density_kgpm3", self.air_density_kgpm3)
     }
 }
 

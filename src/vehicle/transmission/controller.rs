@@ -39,6 +39,17 @@ pub enum StrokeLimit {
     SteeringYielded,
 }
 
+impl StrokeLimit {
+    /// The recorded code: 0 none, 1 speed yielded, 2 steering yielded.
+    pub fn code(self) -> u8 {
+        match self {
+            StrokeLimit::None => 0,
+            StrokeLimit::SpeedYielded => 1,
+            StrokeLimit::SteeringYielded => 2,
+        }
+    }
+}
+
 /// Result of one stroke allocation.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StrokeCommand {
@@ -331,6 +342,19 @@ mod tests {
         assert_eq!(c.limit, StrokeLimit::SteeringYielded);
         assert_eq!(c.e_avg, 0.98);
         assert!((c.d - -(s.e_max - 0.98)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn stroke_limits_record_as_their_codes() {
+        let codes: Vec<u8> = [
+            StrokeLimit::None,
+            StrokeLimit::SpeedYielded,
+            StrokeLimit::SteeringYielded,
+        ]
+        .iter()
+        .map(|l| l.code())
+        .collect();
+        assert_eq!(codes, [0, 1, 2]);
     }
 
     #[test]
