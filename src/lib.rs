@@ -17,7 +17,8 @@
 //! | [`record`] | recorders: the Rerun writer thread, CSV, null; the signal list |
 //! | [`plot`] | PNG line charts for `performance --plots` and `compare --plots` |
 //! | [`cli`] | clap commands, table and JSON output |
-//! | [`files`] | writing result files whole (beside, then renamed) |
+//! | [`inputs`] | every input file kind with the parser the command line uses (what the fuzz targets drive) |
+//! | [`files`] | writing result files whole (under a partial name, renamed on success) |
 //! | [`parallel`] | deterministic parallel map over indices (scoped threads) |
 //! | [`validate`] | spec validation helpers and the error that names file, key and allowed range |
 //! | [`units`] | unit conversions and physical constants |
@@ -28,9 +29,11 @@
 
 pub mod analysis;
 pub mod calib;
+#[cfg(feature = "rerun")]
 pub mod cli;
 pub mod course;
 pub mod files;
+pub mod inputs;
 pub mod parallel;
 pub mod plot;
 pub mod quasi;

@@ -5,6 +5,20 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// The environment variable that sets the worker count of every command with `--threads`
+/// when the flag is not given.
+pub const THREADS_ENV: &str = "TRACKSIM_THREADS";
+
+/// Parses a worker count (`--threads`, [`THREADS_ENV`]): a whole number, at least 1.
+pub fn parse_threads(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of worker threads, at least 1, found `{s}`"
+        )),
+    }
+}
+
 /// The number of worker threads to use by default: the machine's available parallelism.
 pub fn default_threads() -> usize {
     std::thread::available_parallelism()
@@ -59,5 +73,15 @@ mod tests {
         assert_eq!(serial, par);
         assert_eq!(par[7], 49);
         assert!(super::map(0, 3, |i| i).is_empty());
+    }
+
+    #[test]
+    fn thread_counts_parse_as_whole_numbers_from_one() {
+        assert_eq!(super::parse_threads("8"), Ok(8));
+        assert_eq!(super::parse_threads(" 1 "), Ok(1));
+        for bad in ["0", "-2", "two", "", "1.5"] {
+            let e = super::parse_threads(bad).unwrap_err();
+            assert!(e.contains(&format!("`{bad}`")), "{e}");
+        }
     }
 }

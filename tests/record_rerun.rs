@@ -419,6 +419,10 @@ fn dropping_without_finish_keeps_what_was_recorded() {
         Box::new(RerunRecorder::to_file(&finished, small_blocks()).unwrap());
     record(rec.as_mut(), 600);
     let done = rec.finish().unwrap().bytes as f64;
+    // A recorder dropped without `finish` never puts its file in place: the recording is in
+    // the partial file.
+    assert!(!path.exists());
+    let path = tracksim::files::partial_path(&path);
     let dropped = std::fs::metadata(&path).unwrap().len() as f64;
     // Same data; sizes differ only by random ids and compression noise.
     assert!(

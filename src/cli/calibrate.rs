@@ -37,8 +37,9 @@ pub struct CalibrateArgs {
     /// checkout when the embedded defaults are used) with the calibrated values.
     #[arg(long)]
     pub in_place: bool,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N")]
+    /// Worker threads, at least 1 (default: the TRACKSIM_THREADS environment variable, else
+    /// all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", env = crate::parallel::THREADS_ENV, value_parser = crate::parallel::parse_threads)]
     pub threads: Option<usize>,
     /// Print one JSON object instead of the report.
     #[arg(long)]
@@ -240,6 +241,7 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
         TuningRule::default(),
         &command,
         &dpath.display().to_string(),
+        threads,
     )?;
     write(&dpath, &dtext)?;
     rep.written.push(dpath.display().to_string());

@@ -50,8 +50,9 @@ pub struct CompareArgs {
     /// into this folder.
     #[arg(long, value_name = "DIR")]
     pub plots: Option<PathBuf>,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N")]
+    /// Worker threads, at least 1 (default: the TRACKSIM_THREADS environment variable, else
+    /// all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", env = crate::parallel::THREADS_ENV, value_parser = crate::parallel::parse_threads)]
     pub threads: Option<usize>,
     /// Driver file (TOML) for the dynamic laps: lateral and speed-planning parameters and the
     /// speed-loop gain schedule. Default: the embedded drivers/pid-follower.toml, tuned for the
@@ -312,8 +313,16 @@ pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
     let failures = failures.into_inner().expect("no poisoned lock");
     let mut written = Vec::new();
     let mut laps = laps;
-    // Write what was recorded even when a lap failed: a run never loses what it recorded.
-    if let Some(p) = &args.rrd {
+    // Write what was recorded even when a lap failed: a run never loses what it recorded. A
+    // failed run writes under the partial name, so a good earlier recording stays in place.
+    let partial_rrd = args.rrd.as_ref().map(|p| {
+        if failures.is_empty() {
+            p.clone()
+        } else {
+            crate::files::partial_path(p)
+        }
+    });
+    if let Some(p) = &partial_rrd {
         let recs: Vec<MemoryRecording> = laps
             .iter_mut()
             .flatten()
@@ -330,7 +339,14 @@ pub fn run(vehicle: &VehicleSource, args: &CompareArgs) -> anyhow::Result<()> {
         }
     }
     if !failures.is_empty() {
-        anyhow::bail!("dynamic laps failed: {}", failures.join("; "));
+        let kept = match (&partial_rrd, written.is_empty()) {
+            (Some(p), false) => format!(
+                "; the laps that ran are recorded in {} (earlier outputs were left as they were)",
+                p.display()
+            ),
+            _ => String::new(),
+        };
+        anyhow::bail!("dynamic laps failed: {}{kept}", failures.join("; "));
     }
     let laps: Vec<LapRun> = laps.into_iter().flatten().collect();
     let rows: Vec<CompareRow> = quasi

@@ -90,11 +90,7 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
         rec.step_on(sim, s, d, &course)
     });
     let wall_s = wall.elapsed().as_secs_f64();
-    if let Err(e) = &result {
-        rec.event(f64::NAN, crate::record::EventLevel::Error, &e.to_string());
-    }
-    let written = rec.finish()?;
-    let mut rep = result?;
+    let (mut rep, written) = rec.finish_run(result.map_err(anyhow::Error::from))?;
     rep.wall_time_s = wall_s;
     if args.json {
         return print_json(&rep);

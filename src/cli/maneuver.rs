@@ -75,17 +75,14 @@ pub fn run(vehicle: &VehicleSource, args: &ManeuverArgs) -> anyhow::Result<()> {
         &opts,
         &mut |sim, s, d| rec.step(sim, s, d, 0.0),
     );
-    if let Err(e) = &result {
-        rec.event(f64::NAN, crate::record::EventLevel::Error, &e.to_string());
-    }
-    // Finish the recording first, so a failed run still leaves what it recorded.
-    let written = rec.finish()?;
-    let rep = result.map_err(|e| match e {
+    // A failed run still leaves what it recorded (under the partial name).
+    let result = result.map_err(|e| match e {
         ManeuverError::RadiusNotReached { .. } => {
             anyhow::anyhow!("{e} (see `tracksim steady --radius-m`)")
         }
         e => e.into(),
-    })?;
+    });
+    let (rep, written) = rec.finish_run(result)?;
     if args.rrd.is_some() && !args.json {
         println!("recorded: {written}");
     }

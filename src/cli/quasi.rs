@@ -43,8 +43,9 @@ pub struct QuasiArgs {
     /// `lateral_accel_max_g` (0.45) to compare with the dynamic laps on equal turn speeds.
     #[arg(long, value_name = "G", value_parser = parse_turn_limit)]
     pub turn_limit_g: Option<f64>,
-    /// Worker threads for the tables (default: all cores).
-    #[arg(long, value_name = "N")]
+    /// Worker threads, at least 1 (default: the TRACKSIM_THREADS environment variable, else
+    /// all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", env = crate::parallel::THREADS_ENV, value_parser = crate::parallel::parse_threads)]
     pub threads: Option<usize>,
     /// Print one JSON object instead of the table.
     #[arg(long)]

@@ -7,8 +7,8 @@ use drivers::DriverTelemetry;
 
 use crate::course::Course;
 use crate::record::{
-    CsvRecorder, Decimator, EventLevel, Footprint, NullRecorder, Pose2, Recorder, RerunOptions,
-    RerunRecorder, RunMeta,
+    CsvRecorder, Decimator, EventLevel, Footprint, NullRecorder, Pose2, RecordSummary, Recorder,
+    RerunOptions, RerunRecorder, RunMeta,
 };
 use crate::sim::plant::StepSignals;
 use crate::sim::run::Simulation;
@@ -180,11 +180,39 @@ impl RunRecorder {
 
     /// Flushes and closes; returns a description of what was written.
     pub fn finish(self) -> anyhow::Result<String> {
-        let s = self.rec.finish()?;
-        Ok(s.files
-            .iter()
-            .map(|f| f.display().to_string())
-            .collect::<Vec<_>>()
-            .join(", "))
+        Ok(describe(&self.rec.finish()?))
     }
+
+    /// Closes the recording of a run that ended with `result`: on success the files are put
+    /// in place ([`RunRecorder::finish`]); on failure the error is recorded as an event, the
+    /// files stay under their partial names (earlier files of the final names untouched) and
+    /// the run's error says where its recording is.
+    pub fn finish_run<T>(mut self, result: anyhow::Result<T>) -> anyhow::Result<(T, String)> {
+        match result {
+            Ok(v) => Ok((v, self.finish()?)),
+            Err(e) => {
+                self.event(f64::NAN, EventLevel::Error, &e.to_string());
+                match self.rec.finish_failed() {
+                    Ok(s) if !s.files.is_empty() => Err(anyhow::anyhow!(
+                        "{e:#}\n  the run's recording so far is in {} (earlier files of the \
+                         final names were left as they were)",
+                        describe(&s)
+                    )),
+                    Ok(_) => Err(e),
+                    Err(rec_err) => Err(anyhow::anyhow!(
+                        "{e:#}\n  the recording also failed: {rec_err}"
+                    )),
+                }
+            }
+        }
+    }
+}
+
+/// The files of a summary, comma-separated.
+fn describe(s: &RecordSummary) -> String {
+    s.files
+        .iter()
+        .map(|f| f.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -35,6 +35,10 @@ pub struct TuneArgs {
     /// Write the driver file here (default: print it on stdout).
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// Worker threads, at least 1 (default: the TRACKSIM_THREADS environment variable, else
+    /// all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", env = crate::parallel::THREADS_ENV, value_parser = crate::parallel::parse_threads)]
+    pub threads: Option<usize>,
     /// Print one JSON object (the schedule and the gains) instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -84,7 +88,8 @@ fn command_line(args: &TuneArgs) -> String {
 /// Relay-tests the speed loop of `v` at `speeds` (km/h) and writes the driver file: `input`'s
 /// other tables, the measured schedule, `rule`, and `command` in the header. The text is parsed
 /// back (as `name`) before it is returned: what we write must read back, or a lap would refuse
-/// it. Returns the schedule, the text and the parsed file.
+/// it. The relay tests run on `threads` workers. Returns the schedule, the text and the parsed
+/// file.
 pub(crate) fn tuned_driver(
     v: &Vehicle,
     input: &str,
@@ -92,8 +97,8 @@ pub(crate) fn tuned_driver(
     rule: TuningRule,
     command: &str,
     name: &str,
+    threads: usize,
 ) -> anyhow::Result<(Vec<SchedulePoint>, String, DriverFile)> {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let schedule = tune_schedule(v, speeds, LapOptions::default().dt_s, threads)?;
     let text = write_driver_file(input, &schedule, rule, command);
     let parsed = DriverFile::parse(name, &text)?;
@@ -133,6 +138,7 @@ pub fn run(vehicle: &VehicleSource, args: &TuneArgs) -> anyhow::Result<()> {
         args.rule,
         &command_line(args),
         &name,
+        crate::parallel::threads_or_default(args.threads),
     )?;
     match &args.out {
         Some(p) => crate::files::write_replacing(p, text.as_bytes())

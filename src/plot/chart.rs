@@ -256,15 +256,38 @@ pub fn line_chart(path: &Path, chart: &Chart, series: &[Series]) -> Result<(), P
         path: path.to_path_buf(),
         message,
     };
-    let root = BitMapBackend::new(path, chart.size_px).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| write_err(e.to_string()))?;
-    if chart.x_log {
-        draw(&root, chart, series, x_range.log_scale(), y_range)
-    } else {
-        draw(&root, chart, series, x_range, y_range)
+    let (w, h) = chart.size_px;
+    let mut rgb = vec![0u8; w as usize * h as usize * RGB_BYTES];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, chart.size_px).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| write_err(e.to_string()))?;
+        if chart.x_log {
+            draw(&root, chart, series, x_range.log_scale(), y_range)
+        } else {
+            draw(&root, chart, series, x_range, y_range)
+        }
+        .map_err(write_err)?;
+        root.present().map_err(|e| write_err(e.to_string()))?;
     }
-    .map_err(write_err)?;
-    root.present().map_err(|e| write_err(e.to_string()))
+    let png = encode_png(&rgb, w, h).map_err(|e| write_err(e.to_string()))?;
+    // Written beside and renamed, so a failure never leaves half a picture or replaces a good one.
+    crate::files::write_replacing(path, &png).map_err(|e| write_err(e.to_string()))
+}
+
+/// Bytes per pixel of the drawing buffer (8-bit RGB).
+const RGB_BYTES: usize = 3;
+
+/// `rgb` (8-bit RGB rows, `w` x `h`) as a PNG file's bytes.
+fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, png::EncodingError> {
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut writer = enc.write_header()?;
+        writer.write_image_data(rgb)?;
+    }
+    Ok(out)
 }
 
 /// Significant digits of a tick label: enough to tell neighbouring ticks apart on any axis the

@@ -9,6 +9,11 @@
 //! Numbers are written in the shortest form that reads back bit-identically (`ryu`), so the
 //! output is deterministic. A write error is latched (later rows are dropped) and returned by
 //! `finish`, naming the file; what was written before it stays on disk.
+//!
+//! Each file is written under its partial name (`run.partial.csv`, see [`crate::files`]) and
+//! renamed over `run.csv` by a successful [`Recorder::finish`]; after
+//! [`Recorder::finish_failed`], an error, or a killed run, the earlier `run.csv` is untouched and
+//! the run's rows are in the partial files.
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -16,12 +21,15 @@ use std::path::{Path, PathBuf};
 
 use super::recorder::check_profile;
 use super::{EventLevel, Pose2, RecordError, RecordSummary, Recorder, RunMeta};
+use crate::files::Output;
 
 type Writer = csv::Writer<BufWriter<File>>;
 
 /// Writes samples, events and profiles as CSV files.
 pub struct CsvRecorder {
     path: PathBuf,
+    /// Every file opened so far (samples, events, profiles), committed together by `finish`.
+    outputs: Vec<Output>,
     samples: Writer,
     events: Option<Writer>,
     n_signals: Option<usize>,
@@ -31,12 +39,14 @@ pub struct CsvRecorder {
     num: ryu::Buffer,
 }
 
-fn create(path: &Path) -> Result<Writer, RecordError> {
-    let file = File::create(path).map_err(|e| RecordError::Create {
+/// Creates `path`'s partial file; errors name `path`.
+fn create(path: &Path) -> Result<(Writer, Output), RecordError> {
+    let out = Output::new(path);
+    let file = File::create(out.write_path()).map_err(|e| RecordError::Create {
         path: path.to_owned(),
         message: e.to_string(),
     })?;
-    Ok(csv::Writer::from_writer(BufWriter::new(file)))
+    Ok((csv::Writer::from_writer(BufWriter::new(file)), out))
 }
 
 fn write_err(path: &Path, e: impl std::fmt::Display) -> RecordError {
@@ -50,9 +60,10 @@ impl CsvRecorder {
     /// Creates `path` (the sample file) now, so a bad path fails before the run starts.
     pub fn create(path: impl Into<PathBuf>) -> Result<Self, RecordError> {
         let path = path.into();
-        let samples = create(&path)?;
+        let (samples, out) = create(&path)?;
         Ok(Self {
             path,
+            outputs: vec![out],
             samples,
             events: None,
             n_signals: None,
@@ -81,6 +92,21 @@ impl CsvRecorder {
         if self.error.is_none() {
             self.error = Some(e);
         }
+    }
+
+    /// Flushes every file; the latched error first.
+    fn flush(&mut self) -> Result<(), RecordError> {
+        let samples_flushed = self.samples.flush().map_err(|e| write_err(&self.path, e));
+        let events_path = self.events_path();
+        let events_flushed = match self.events.as_mut() {
+            Some(w) => w.flush().map_err(|e| write_err(&events_path, e)),
+            None => Ok(()),
+        };
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        samples_flushed?;
+        events_flushed
     }
 
     fn write_row(
@@ -115,7 +141,8 @@ impl Recorder for CsvRecorder {
             .write_record(header)
             .map_err(|e| write_err(&self.path, e))?;
         let events_path = self.events_path();
-        let mut events = create(&events_path)?;
+        let (mut events, out) = create(&events_path)?;
+        self.outputs.push(out);
         events
             .write_record(["time_s", "distance_m", "level", "text"])
             .map_err(|e| write_err(&events_path, e))?;
@@ -176,7 +203,8 @@ impl Recorder for CsvRecorder {
     ) -> Result<(), RecordError> {
         check_profile(name, distance_m, series)?;
         let path = self.side_path(&format!("profile-{name}"));
-        let mut w = create(&path)?;
+        let (mut w, out) = create(&path)?;
+        self.outputs.push(out);
         let header = std::iter::once("distance_m").chain(series.iter().map(|(e, _)| *e));
         w.write_record(header).map_err(|e| write_err(&path, e))?;
         let mut num = ryu::Buffer::new();
@@ -197,18 +225,28 @@ impl Recorder for CsvRecorder {
     }
 
     fn finish(mut self: Box<Self>) -> Result<RecordSummary, RecordError> {
-        let samples_flushed = self.samples.flush().map_err(|e| write_err(&self.path, e));
-        let events_path = self.events_path();
-        let events_flushed = match self.events.as_mut() {
-            Some(w) => w.flush().map_err(|e| write_err(&events_path, e)),
-            None => Ok(()),
-        };
-        if let Some(e) = self.error.take() {
-            return Err(e);
+        self.flush()?;
+        for out in &self.outputs {
+            out.commit().map_err(|e| {
+                write_err(
+                    out.target(),
+                    format!("cannot rename the finished file over it: {e}"),
+                )
+            })?;
         }
-        samples_flushed?;
-        events_flushed?;
         let mut summary = std::mem::take(&mut self.summary);
+        summary.measure_file_sizes();
+        Ok(summary)
+    }
+
+    fn finish_failed(mut self: Box<Self>) -> Result<RecordSummary, RecordError> {
+        self.flush()?;
+        let mut summary = std::mem::take(&mut self.summary);
+        summary.files = self
+            .outputs
+            .iter()
+            .map(|o| o.write_path().to_path_buf())
+            .collect();
         summary.measure_file_sizes();
         Ok(summary)
     }

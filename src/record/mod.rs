@@ -16,6 +16,7 @@ mod csv;
 mod decimate;
 mod error;
 mod recorder;
+#[cfg(feature = "rerun")]
 pub mod rerun;
 mod signals;
 pub mod synthetic;
@@ -26,6 +27,7 @@ pub use self::error::RecordError;
 pub use self::recorder::{
     EventLevel, Footprint, NullRecorder, Pose2, RecordSummary, Recorder, RunMeta,
 };
+#[cfg(feature = "rerun")]
 pub use self::rerun::{
     write_memory_recordings, MemoryRecording, OpenOn, RerunOptions, RerunRecorder,
     DEFAULT_VIEWER_URL,

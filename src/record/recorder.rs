@@ -123,8 +123,16 @@ pub trait Recorder: Send {
         series: &[(&str, &[f64])],
     ) -> Result<(), RecordError>;
 
-    /// Flushes everything, joins background work and reports what was written.
+    /// Flushes everything, joins background work, puts the finished files in place (over any
+    /// earlier ones, see [`crate::files`]) and reports what was written.
     fn finish(self: Box<Self>) -> Result<RecordSummary, RecordError>;
+
+    /// Like [`Recorder::finish`] for a run that failed: everything is flushed, but files stay
+    /// under their partial names and earlier files of the final names are left as they were.
+    /// The summary lists the partial files. Recorders without files finish as usual.
+    fn finish_failed(self: Box<Self>) -> Result<RecordSummary, RecordError> {
+        self.finish()
+    }
 }
 
 /// A recorder that records nothing, at no cost; for batch runs and benchmarks.

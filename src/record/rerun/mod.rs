@@ -36,6 +36,7 @@ use self::writer::{Msg, WriterConfig};
 use super::recorder::check_profile;
 use super::signals::{is_entity_path, LOOKAHEAD_X_ENTITY, LOOKAHEAD_Y_ENTITY};
 use super::{EventLevel, Pose2, RecordError, RecordSummary, Recorder, RunMeta};
+use crate::files::Output;
 
 /// Application id under which the viewer groups tracksim recordings.
 pub const APP_ID: &str = "tracksim";
@@ -160,33 +161,46 @@ pub struct RerunRecorder {
     last_distance_m: f64,
     /// The file sink's writer-thread error slot (file targets only).
     file_error: Option<sink::ErrorSlot>,
+    /// Where a file target is written and renamed to.
+    output: Option<Output>,
 }
 
 impl RerunRecorder {
     /// Records into the `.rrd` file at `path` (created now, so a bad path fails here).
     ///
-    /// An existing file at `path` is removed first and a new one created, rather than truncated
-    /// in place: truncating a file of tens of megabytes frees its blocks in the `create` call,
+    /// The file is written under its partial name (`lap.partial.rrd`, see [`crate::files`]) and
+    /// renamed over `path` by a successful [`Recorder::finish`]; a failed run
+    /// ([`Recorder::finish_failed`]), an error or a kill leaves an earlier `path` untouched and
+    /// the run's recording in the partial file (a killed run's without its footer, which the
+    /// viewer streams all the same).
+    ///
+    /// A stale partial file is removed first and a new one created, rather than truncated in
+    /// place: truncating a file of tens of megabytes frees its blocks in the `create` call,
     /// about 10 ms on ext4 for a lap's 17 MB file, where unlinking it costs about 2 ms (timed
-    /// around the calls). Only a regular file is removed: a symbolic link (or a device) at
-    /// `path` is written through as before.
+    /// around the calls).
     pub fn to_file(path: impl Into<PathBuf>, options: RerunOptions) -> Result<Self, RecordError> {
         let path = path.into();
-        if std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file()) {
-            // A failure here (permissions) shows up as the create error below.
-            let _ = std::fs::remove_file(&path);
+        let output = Output::new(&path);
+        if let Some(partial) = output.partial() {
+            if std::fs::symlink_metadata(partial).is_ok_and(|m| m.file_type().is_file()) {
+                // A failure here (permissions) shows up as the create error below.
+                let _ = std::fs::remove_file(partial);
+            }
         }
         let create_err = |message: String| RecordError::Create {
             path: path.clone(),
             message,
         };
-        let (sink, file_error) = sink::UncompressedFileSink::create(&path).map_err(create_err)?;
+        let (sink, file_error) =
+            sink::UncompressedFileSink::create(output.write_path()).map_err(create_err)?;
         let rec = RecordingStreamBuilder::new(APP_ID)
             .buffered()
             .map_err(|e| create_err(e.to_string()))?;
         rec.set_sink(Box::new(sink));
         let mut r = Self::new(rec, Target::File(path), options);
+        r.summary.files = vec![output.write_path().to_path_buf()];
         r.file_error = Some(file_error);
+        r.output = Some(output);
         Ok(r)
     }
 
@@ -262,6 +276,7 @@ impl RerunRecorder {
             summary,
             last_distance_m: 0.0,
             file_error: None,
+            output: None,
         }
     }
 
@@ -504,6 +519,19 @@ impl Recorder for RerunRecorder {
     }
 
     fn finish(mut self: Box<Self>) -> Result<RecordSummary, RecordError> {
+        let mut summary = self.close()?;
+        if let Some(out) = &self.output {
+            out.commit().map_err(|e| RecordError::Write {
+                path: out.target().to_path_buf(),
+                message: format!("cannot rename the finished file over it: {e}"),
+            })?;
+            summary.files = vec![out.target().to_path_buf()];
+            summary.measure_file_sizes();
+        }
+        Ok(summary)
+    }
+
+    fn finish_failed(mut self: Box<Self>) -> Result<RecordSummary, RecordError> {
         self.close()
     }
 }
