@@ -5,7 +5,7 @@
 //! validated and built (a course is resampled and checked, a vehicle's every subsystem built).
 
 use crate::course::{Course, ImportOptions};
-use crate::sim::driver_file::DriverFile;
+use crate::sim::files::driver_file::DriverFile;
 use crate::vehicle::model::Vehicle;
 
 /// A kind of input file.

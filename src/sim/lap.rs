@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use super::audit::EnergyAudit;
 use super::files::driver_file::DriverFile;
+use super::lap_splits::{LapSplit, LapSplits};
 use super::maneuver::StepHook;
 use super::pace::RealtimePacer;
 use super::pedals::PedalCrossings;
@@ -200,6 +201,8 @@ pub struct LapReport {
     pub audit: EnergyAudit,
     /// The speed loop's gains and where they came from.
     pub speed_loop: SpeedLoopReport,
+    /// Each completed measured lap (one for an open course), so drift from lap to lap shows.
+    pub laps: Vec<LapSplit>,
 }
 
 /// Drives `course` at `target_kph` with the PID path follower.
@@ -244,6 +247,10 @@ pub fn run_lap(
     let mut measuring: Option<(f64, [f64; super::state::N_STATES], f64)> = None;
     let (mut ct_sq, mut ct_max, mut ct_n) = (0.0, 0.0_f64, 0usize);
     let mut pedals = PedalCrossings::default();
+    let density = vehicle.engine.fuel_density_kg_per_l();
+    let lap_m = if closed { length } else { measure_len };
+    let n_laps = if closed { opts.laps.max(1) } else { 1 };
+    let mut splits = LapSplits::new(measure_from, lap_m, n_laps, density);
     // A generous time limit: the measured distance at a quarter of the target speed.
     let timeout = (measure_from + measure_len) / (0.25 * v_set) + 120.0;
     let mut k = 0usize;
@@ -278,6 +285,12 @@ pub fn run_lap(
         }
         station = proj.station_m;
         progress += ds;
+        splits.update(
+            progress,
+            sim.state.t,
+            sim.state.y[idx::FUEL],
+            proj.lateral_m,
+        );
         if measuring.is_none() && progress >= measure_from {
             measuring = Some((sim.state.t, sim.state.y, sim.kinetic_energy_j()));
         }
@@ -312,7 +325,6 @@ pub fn run_lap(
     let completed = progress >= measure_from + measure_len - 1e-6;
     let dist = (progress - measure_from).max(0.0);
     let time = sim.state.t - t0;
-    let density = vehicle.engine.fuel_density_kg_per_l();
     let fuel_l = (sim.state.y[idx::FUEL] - y0[idx::FUEL]) / density;
     let audit = EnergyAudit::between(&y0, &sim.state.y, ke0, sim.kinetic_energy_j());
     let laps = if closed { opts.laps.max(1) as f64 } else { 1.0 };
@@ -332,5 +344,6 @@ pub fn run_lap(
         wall_time_s: f64::NAN,
         audit,
         speed_loop,
+        laps: splits.into_laps(),
     })
 }

@@ -10,6 +10,7 @@
 //! | `relay.rs` | the relay-feedback run that measures the speed loop's ultimate gain and period |
 //! | `maneuver.rs` | the source paper's scripted steering maneuver |
 //! | `lap.rs` | dynamic laps: the PID path follower drives a course |
+//! | `lap_splits.rs` | per-lap time, fuel, speed and cross-track figures of a multi-lap run |
 //! | `audit.rs` | the energy audit every runner reports |
 //! | `pace.rs`, `pedals.rs` | wall-clock pacing for live viewing; pedal-crossing counts |
 //! | `signals.rs` | the signal list a run records |
@@ -22,6 +23,7 @@ pub mod audit;
 pub mod files;
 pub mod integrator;
 pub mod lap;
+pub mod lap_splits;
 pub mod maneuver;
 pub mod pace;
 pub mod pedals;
