@@ -9,6 +9,8 @@ const COURSE: &str = "circle-50m";
 /// Runs `tracksim lap --laps N --json` and returns its report and its own peak resident set
 /// size in kB (from `wait4`, which reports the usage of exactly that child).
 #[cfg(target_os = "linux")]
+// The child is reaped by `wait4` below (which also returns its resource usage), not by `wait`.
+#[allow(clippy::zombie_processes)]
 fn lap_run(laps: usize) -> (Value, i64) {
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_tracksim"))
         .args(["lap", "--course", COURSE, "--speed-kph", "25", "--json"])
