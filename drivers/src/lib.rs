@@ -11,16 +11,20 @@
 #![warn(missing_docs)]
 
 pub mod follower;
+pub mod interactive;
 pub mod logistic;
 pub mod observation;
 pub mod path;
 pub mod pid;
+pub mod replay;
 pub mod scripted;
 
 pub use follower::{FollowerParams, PathFollower};
+pub use interactive::{InteractiveDriver, InteractiveParams, KeySteps, RampRates};
 pub use observation::{Controls, Observation, Pose};
 pub use path::{PathPoint, PathPreview, Projection};
 pub use pid::{Pid, PidGains, TuningRule};
+pub use replay::{Replay, ReplayError, ReplayTable, REPLAY_COLUMNS};
 pub use scripted::{ManeuverPlan, Phase, ScriptedManeuver};
 
 /// A driver model: turns an observation into controls once per driver update.
