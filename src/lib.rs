@@ -30,6 +30,7 @@ pub mod analysis;
 pub mod calib;
 pub mod cli;
 pub mod course;
+pub mod drive;
 pub mod files;
 pub mod parallel;
 pub mod plot;

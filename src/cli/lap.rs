@@ -9,6 +9,8 @@ use super::record_run::{course_geometry, RecordTarget, RunRecorder};
 use super::{print_json, VehicleSource};
 use crate::sim::files::driver_file::DriverFile;
 use crate::sim::lap::{run_lap, LapOptions, LapReport};
+use crate::sim::replay_lap::run_replay_lap;
+use drivers::ReplayTable;
 use crate::vehicle::model::Vehicle;
 
 /// Options of `tracksim lap`.
@@ -44,6 +46,11 @@ pub struct LapArgs {
     /// schedule. Default: the embedded drivers/pid-follower.toml.
     #[arg(long, value_name = "FILE")]
     pub driver: Option<PathBuf>,
+    /// Drive with the controls in this CSV (`time_s,throttle,brake,steer`, e.g. a `drive --log`
+    /// file; held from row to row) from rest on the start line until its last row, instead of
+    /// the PID driver at --speed-kph. See docs/drive.md.
+    #[arg(long, value_name = "FILE")]
+    pub replay: Option<PathBuf>,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -55,6 +62,16 @@ pub fn load_driver(path: Option<&std::path::Path>) -> anyhow::Result<DriverFile>
         None => DriverFile::embedded().clone(),
         Some(p) => DriverFile::load(p)?,
     })
+}
+
+/// Reads and checks a replay file.
+fn load_replay(p: &std::path::Path) -> anyhow::Result<std::sync::Arc<ReplayTable>> {
+    let text = std::fs::read_to_string(p)
+        .map_err(|e| anyhow::anyhow!("{}: cannot read the replay file: {e}", p.display()))?;
+    Ok(std::sync::Arc::new(ReplayTable::parse(
+        &text,
+        &p.display().to_string(),
+    )?))
 }
 
 /// Runs the command.
@@ -76,6 +93,7 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
         realtime: args.realtime,
         ..LapOptions::default()
     };
+    let replay = args.replay.as_deref().map(load_replay).transpose()?;
     let geometry = course_geometry(&course);
     let target = RecordTarget {
         rrd: args.rrd.clone(),
@@ -83,12 +101,19 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
         csv: args.csv.clone(),
         rate_hz: args.record_hz,
     };
-    let name = format!("{} lap {} km/h", course.name(), args.speed_kph);
+    let name = match &args.replay {
+        Some(p) => format!("{} lap replaying {}", course.name(), p.display()),
+        None => format!("{} lap {} km/h", course.name(), args.speed_kph),
+    };
     let mut rec = RunRecorder::open(&target, &v, &name, &geometry, course.is_closed(), opts.dt_s)?;
     let wall = std::time::Instant::now();
-    let result = run_lap(&v, &course, args.speed_kph, &opts, &mut |sim, s, d| {
-        rec.step_on(sim, s, d, &course)
-    });
+    let mut hook = |sim: &crate::sim::run::Simulation<'_>,
+                    s: &crate::sim::plant::StepSignals,
+                    d: &drivers::DriverTelemetry| rec.step_on(sim, s, d, &course);
+    let result = match &replay {
+        Some(table) => run_replay_lap(&v, &course, table.clone(), args.laps, &opts, &mut hook),
+        None => run_lap(&v, &course, args.speed_kph, &opts, &mut hook),
+    };
     let wall_s = wall.elapsed().as_secs_f64();
     if let Err(e) = &result {
         rec.event(f64::NAN, crate::record::EventLevel::Error, &e.to_string());
@@ -109,7 +134,11 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
 }
 
 fn print_table(r: &LapReport) {
-    println!("Lap of {} at {} km/h target", r.course, r.target_kph);
+    if r.target_kph.is_finite() {
+        println!("Lap of {} at {} km/h target", r.course, r.target_kph);
+    } else {
+        println!("Lap of {} driven by {}", r.course, r.driver);
+    }
     println!(
         "  completed: {}  distance {:.0} m  lap time {:.1} s  average {:.2} km/h",
         r.completed, r.distance_m, r.lap_time_s, r.avg_speed_kph

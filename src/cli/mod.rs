@@ -6,6 +6,7 @@
 mod calibrate;
 mod compare;
 mod course_arg;
+mod drive;
 mod lap;
 mod maneuver;
 mod performance;
@@ -59,6 +60,11 @@ pub enum Command {
     /// centreline at a target speed (km/h). Reports completion, lap time (s), average speed
     /// (km/h), fuel (L, L/100 km) and cross-track error (m).
     Lap(lap::LapArgs),
+    /// Drive a course yourself at real time: keyboard, gamepad or a script on the pedals and
+    /// the yoke, a heads-up panel in the terminal (speed km/h, engine rpm, range, fuel L,
+    /// cross-track error m, lap progress), the signals streamed to a live Rerun viewer
+    /// (--connect) or a file (--rrd), every driver input logged (--log) for `lap --replay`.
+    Drive(drive::DriveArgs),
     /// The source paper's quasi-dynamic method on a course (default Munson, clockwise): steady
     /// fuel-rate tables over speed x grade x turn radius, speed on grade, speed in turn and
     /// full-throttle recovery give the speed at each metre; prints Table 1's layout (average
@@ -102,6 +108,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Maneuver(args)) => maneuver::run(&vehicle, &args),
         Some(Command::Steady(args)) => performance::run_steady(&vehicle, &args),
         Some(Command::Lap(args)) => lap::run(&vehicle, &args),
+        Some(Command::Drive(args)) => drive::run(&vehicle, &args),
         Some(Command::Calibrate(args)) => calibrate::run(&vehicle, &args),
         Some(Command::Quasi(args)) => quasi::run(&vehicle, &args),
         Some(Command::Tune(args)) => tune::run(&vehicle, &args),

@@ -171,7 +171,9 @@ impl SpeedLoopReport {
 pub struct LapReport {
     /// Course name.
     pub course: String,
-    /// Target speed, km/h.
+    /// The driver's name (`pid-path-follower`, `replay`, `interactive`).
+    pub driver: String,
+    /// Target speed, km/h (null for a driver without one: replay, interactive).
     pub target_kph: f64,
     /// Whether the measured distance was completed.
     pub completed: bool,
@@ -198,8 +200,69 @@ pub struct LapReport {
     pub wall_time_s: f64,
     /// Energy audit of the measured part.
     pub audit: EnergyAudit,
-    /// The speed loop's gains and where they came from.
-    pub speed_loop: SpeedLoopReport,
+    /// Hull pose at the end of the run (east m, north m, heading rad).
+    pub end_pose: EndPose,
+    /// The speed loop's gains and where they came from (null for a driver without one).
+    pub speed_loop: Option<SpeedLoopReport>,
+}
+
+/// Hull pose at the end of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EndPose {
+    /// East, m.
+    pub x_m: f64,
+    /// North, m.
+    pub y_m: f64,
+    /// Heading, rad, counter-clockwise from east (not wrapped: turns add up).
+    pub heading_rad: f64,
+}
+
+/// Where a lap starts, what it measures and when it gives up.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LapPlan {
+    /// Station the vehicle starts at, at rest, m.
+    pub start_station_m: f64,
+    /// Progress along the course at which measuring starts, m.
+    pub measure_from_m: f64,
+    /// Measured distance, m; the run ends when it is covered.
+    pub measure_len_m: f64,
+    /// The run ends at this simulated time if it has not covered the distance, s.
+    pub timeout_s: f64,
+}
+
+impl LapPlan {
+    /// From rest on the start line, measured from there, `laps` laps (1 on an open course), no
+    /// time limit: how a person drives a course and how a replayed run starts.
+    pub fn from_start(course: &Course, laps: usize) -> Self {
+        let laps = if course.is_closed() { laps.max(1) } else { 1 };
+        Self {
+            start_station_m: 0.0,
+            measure_from_m: 0.0,
+            measure_len_m: laps as f64 * course.length_m(),
+            timeout_s: f64::INFINITY,
+        }
+    }
+}
+
+/// What a caller sees at each driver update, before the driver acts.
+pub struct LapUpdate<'a, 'v> {
+    /// The simulation.
+    pub sim: &'a Simulation<'v>,
+    /// Progress along the course since the start, m (negative when reversing behind it).
+    pub progress_m: f64,
+    /// The plan being run.
+    pub plan: &'a LapPlan,
+    /// The pose projected onto the course.
+    pub projection: &'a drivers::Projection,
+}
+
+/// Whether a run goes on after a driver update.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LapFlow {
+    /// Keep driving.
+    Continue,
+    /// End the run here (before the driver acts): the report covers the run so far.
+    Stop,
 }
 
 /// Drives `course` at `target_kph` with the PID path follower.
@@ -222,13 +285,55 @@ pub fn run_lap(
     let speed_loop = opts.speed_loop_at(vehicle, level, target_kph)?;
     let mut driver = PathFollower::new(opts.driver.follower_params(v_set, speed_loop.gains()));
     let length = course.length_m();
-    let closed = course.is_closed();
-    let (start, measure_from, measure_len) = if closed {
+    let plan = if course.is_closed() {
         let run_in = opts.run_in_m.min(length);
-        (length - run_in, run_in, opts.laps as f64 * length)
+        LapPlan {
+            start_station_m: length - run_in,
+            measure_from_m: run_in,
+            measure_len_m: opts.laps as f64 * length,
+            // A generous time limit: the measured distance at a quarter of the target speed.
+            timeout_s: (run_in + opts.laps as f64 * length) / (0.25 * v_set) + 120.0,
+        }
     } else {
-        (0.0, 0.0, length)
+        LapPlan {
+            start_station_m: 0.0,
+            measure_from_m: 0.0,
+            measure_len_m: length,
+            timeout_s: length / (0.25 * v_set) + 120.0,
+        }
     };
+    let mut rep = run_lap_with(vehicle, course, &mut driver, &plan, opts, hook, &mut |_, _| {
+        LapFlow::Continue
+    })?;
+    rep.target_kph = target_kph;
+    rep.speed_loop = Some(speed_loop);
+    Ok(rep)
+}
+
+/// Drives `course` with `driver` along `plan`: the runner behind [`run_lap`], for any driver
+/// (replay, interactive). `on_update` is called at every driver update before the driver acts,
+/// with the driver (to feed it input, say), and may end the run. The report's target speed is
+/// NaN and its speed loop `None`.
+pub fn run_lap_with<D: Driver + ?Sized>(
+    vehicle: &Vehicle,
+    course: &Course,
+    driver: &mut D,
+    plan: &LapPlan,
+    opts: &LapOptions,
+    hook: &mut StepHook<'_>,
+    on_update: &mut dyn FnMut(&LapUpdate<'_, '_>, &mut D) -> LapFlow,
+) -> Result<LapReport, ManeuverError> {
+    let surface = vehicle
+        .surface(&vehicle.default_surface)
+        .map_err(|e| ManeuverError::Infeasible(e.to_string()))?;
+    let level = Ground {
+        grade: Grade::LEVEL,
+        surface,
+    };
+    let length = course.length_m();
+    let closed = course.is_closed();
+    let (start, measure_from, measure_len) =
+        (plan.start_station_m, plan.measure_from_m, plan.measure_len_m);
     let p0 = course.point_at(start);
     let mut sim = Simulation::new(vehicle, opts.dt_s);
     sim.set_pose(Pose {
@@ -244,8 +349,7 @@ pub fn run_lap(
     let mut measuring: Option<(f64, [f64; super::state::N_STATES], f64)> = None;
     let (mut ct_sq, mut ct_max, mut ct_n) = (0.0, 0.0_f64, 0usize);
     let mut pedals = PedalCrossings::default();
-    // A generous time limit: the measured distance at a quarter of the target speed.
-    let timeout = (measure_from + measure_len) / (0.25 * v_set) + 120.0;
+    let timeout = plan.timeout_s;
     let mut k = 0usize;
     let mut ground = level;
     let mut tel = DriverTelemetry::default();
@@ -289,6 +393,15 @@ pub fn run_lap(
                 break;
             }
         }
+        let update = LapUpdate {
+            sim: &sim,
+            progress_m: progress,
+            plan,
+            projection: &proj,
+        };
+        if on_update(&update, driver) == LapFlow::Stop {
+            break;
+        }
         ground = Ground {
             grade: Grade::from_fraction(proj.point.grade),
             surface,
@@ -316,9 +429,11 @@ pub fn run_lap(
     let fuel_l = (sim.state.y[idx::FUEL] - y0[idx::FUEL]) / density;
     let audit = EnergyAudit::between(&y0, &sim.state.y, ke0, sim.kinetic_energy_j());
     let laps = if closed { opts.laps.max(1) as f64 } else { 1.0 };
+    let end = sim.pose();
     Ok(LapReport {
         course: course.name().to_string(),
-        target_kph,
+        driver: driver.name().to_string(),
+        target_kph: f64::NAN,
         completed,
         distance_m: dist,
         lap_time_s: time / laps,
@@ -331,6 +446,11 @@ pub fn run_lap(
         sim_time_s: sim.state.t,
         wall_time_s: f64::NAN,
         audit,
-        speed_loop,
+        end_pose: EndPose {
+            x_m: end.x_m,
+            y_m: end.y_m,
+            heading_rad: end.heading_rad,
+        },
+        speed_loop: None,
     })
 }

@@ -9,7 +9,8 @@
 //! | `run.rs` | [`run::Simulation`]: one checked step at a time, the driver's update rate |
 //! | `relay.rs` | the relay-feedback run that measures the speed loop's ultimate gain and period |
 //! | `maneuver.rs` | the source paper's scripted steering maneuver |
-//! | `lap.rs` | dynamic laps: the PID path follower drives a course |
+//! | `lap.rs` | dynamic laps: the PID path follower (or any driver) drives a course |
+//! | `replay_lap.rs` | laps driven by a replayed input table (`lap --replay`) |
 //! | `audit.rs` | the energy audit every runner reports |
 //! | `pace.rs`, `pedals.rs` | wall-clock pacing for live viewing; pedal-crossing counts |
 //! | `signals.rs` | the signal list a run records |
@@ -27,6 +28,7 @@ pub mod pace;
 pub mod pedals;
 pub mod plant;
 pub mod relay;
+pub mod replay_lap;
 pub mod run;
 pub mod signals;
 pub mod state;
