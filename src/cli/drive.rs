@@ -94,8 +94,9 @@ fn quit_on_signals() -> anyhow::Result<Arc<AtomicBool>> {
 /// The recording: a live viewer, a file, both, or none.
 fn open_recorder(args: &DriveArgs) -> anyhow::Result<Box<dyn Recorder>> {
     let live = match &args.connect {
-        Some(url) => Some(Box::new(RerunRecorder::connect(url, RerunOptions::live())?)
-            as Box<dyn Recorder>),
+        Some(url) => {
+            Some(Box::new(RerunRecorder::connect(url, RerunOptions::live())?) as Box<dyn Recorder>)
+        }
         None => None,
     };
     let file = match &args.rrd {
@@ -118,28 +119,33 @@ pub fn run(vehicle: &VehicleSource, args: &DriveArgs) -> anyhow::Result<()> {
     let course = args.course.load()?;
     let mut sources: Vec<Box<dyn InputSource>> = Vec::new();
     let mut gamepad_name = None;
-    let interactive = match &args.input {
-        InputChoice::Script(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| anyhow::anyhow!("{}: cannot read the input script: {e}", p.display()))?;
-            sources.push(Box::new(ScriptedInput::parse(&text, &p.display().to_string())?));
-            false
-        }
-        InputChoice::Keyboard | InputChoice::Gamepad => {
-            if !(std::io::stdin().is_terminal() && std::io::stdout().is_terminal()) {
-                anyhow::bail!(
+    let interactive =
+        match &args.input {
+            InputChoice::Script(p) => {
+                let text = std::fs::read_to_string(p).map_err(|e| {
+                    anyhow::anyhow!("{}: cannot read the input script: {e}", p.display())
+                })?;
+                sources.push(Box::new(ScriptedInput::parse(
+                    &text,
+                    &p.display().to_string(),
+                )?));
+                false
+            }
+            InputChoice::Keyboard | InputChoice::Gamepad => {
+                if !(std::io::stdin().is_terminal() && std::io::stdout().is_terminal()) {
+                    anyhow::bail!(
                     "--input {} needs a terminal on stdin and stdout for the keys and the panel; \
                      use --input script:FILE to drive without one",
                     if args.input == InputChoice::Keyboard { "keyboard" } else { "gamepad" }
                 );
+                }
+                if args.input == InputChoice::Gamepad {
+                    gamepad_name = Some(open_gamepad(&mut sources)?);
+                }
+                sources.push(Box::new(KeyboardInput));
+                true
             }
-            if args.input == InputChoice::Gamepad {
-                gamepad_name = Some(open_gamepad(&mut sources)?);
-            }
-            sources.push(Box::new(KeyboardInput));
-            true
-        }
-    };
+        };
     let log = args.log.as_deref().map(InputLog::create).transpose()?;
     let lap = LapOptions::default();
     let offset = TimelineOffset::default();
@@ -156,7 +162,11 @@ pub fn run(vehicle: &VehicleSource, args: &DriveArgs) -> anyhow::Result<()> {
         lap.dt_s,
     )?;
     let quit = quit_on_signals()?;
-    let terminal = if interactive { Some(Terminal::enter()?) } else { None };
+    let terminal = if interactive {
+        Some(Terminal::enter()?)
+    } else {
+        None
+    };
     let mut session = Session {
         vehicle: &v,
         course: &course,
@@ -184,7 +194,13 @@ pub fn run(vehicle: &VehicleSource, args: &DriveArgs) -> anyhow::Result<()> {
     let end_s = result.as_ref().map_or(f64::NAN, |r| r.lap.sim_time_s);
     let logged = driver
         .log
-        .map(|l| l.finish(if end_s.is_finite() { end_s } else { f64::NEG_INFINITY }))
+        .map(|l| {
+            l.finish(if end_s.is_finite() {
+                end_s
+            } else {
+                f64::NEG_INFINITY
+            })
+        })
         .transpose();
     let mut rep = result?;
     let written = written?;
@@ -236,7 +252,11 @@ fn print_report(r: &SessionReport, gamepad: Option<&str>) {
     );
     println!(
         "  cross-track RMS {:.2} m, max {:.2} m; end pose x {:.2} m, y {:.2} m, heading {:.4} rad",
-        l.cross_track_rms_m, l.cross_track_max_m, l.end_pose.x_m, l.end_pose.y_m, l.end_pose.heading_rad
+        l.cross_track_rms_m,
+        l.cross_track_max_m,
+        l.end_pose.x_m,
+        l.end_pose.y_m,
+        l.end_pose.heading_rad
     );
     let p = &r.pacing;
     println!(

@@ -10,8 +10,8 @@ use super::{print_json, VehicleSource};
 use crate::sim::files::driver_file::DriverFile;
 use crate::sim::lap::{run_lap, LapOptions, LapReport};
 use crate::sim::replay_lap::run_replay_lap;
-use drivers::ReplayTable;
 use crate::vehicle::model::Vehicle;
+use drivers::ReplayTable;
 
 /// Options of `tracksim lap`.
 #[derive(Debug, Clone, Args)]
@@ -107,9 +107,10 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
     };
     let mut rec = RunRecorder::open(&target, &v, &name, &geometry, course.is_closed(), opts.dt_s)?;
     let wall = std::time::Instant::now();
-    let mut hook = |sim: &crate::sim::run::Simulation<'_>,
-                    s: &crate::sim::plant::StepSignals,
-                    d: &drivers::DriverTelemetry| rec.step_on(sim, s, d, &course);
+    let mut hook =
+        |sim: &crate::sim::run::Simulation<'_>,
+         s: &crate::sim::plant::StepSignals,
+         d: &drivers::DriverTelemetry| rec.step_on(sim, s, d, &course);
     let result = match &replay {
         Some(table) => run_replay_lap(&v, &course, table.clone(), args.laps, &opts, &mut hook),
         None => run_lap(&v, &course, args.speed_kph, &opts, &mut hook),

@@ -5,9 +5,7 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
-use crate::record::{
-    EventLevel, Pose2, RecordError, RecordSummary, Recorder, RunMeta,
-};
+use crate::record::{EventLevel, Pose2, RecordError, RecordSummary, Recorder, RunMeta};
 
 /// Offsets added to the time and distance of everything recorded, shared with the session
 /// (stored as `f64` bits).

@@ -222,7 +222,9 @@ impl Session<'_> {
                             console.hud.paused = true;
                             console.draw(true);
                             let wait = console.terminal.is_some().then_some(PAUSE_POLL);
-                            if let Some(n) = console.handle_input(t, &mut drv.inner, &mut paused, wait) {
+                            if let Some(n) =
+                                console.handle_input(t, &mut drv.inner, &mut paused, wait)
+                            {
                                 next = n;
                                 return LapFlow::Stop;
                             }

@@ -128,9 +128,18 @@ mod tests {
         let k = |code, m| key_of(&KeyEvent::new(code, m));
         assert_eq!(k(KeyCode::Up, KeyModifiers::NONE), Some(Key::Up));
         assert_eq!(k(KeyCode::Char(' '), KeyModifiers::NONE), Some(Key::Space));
-        assert_eq!(k(KeyCode::Char('c'), KeyModifiers::CONTROL), Some(Key::CtrlC));
-        assert_eq!(k(KeyCode::Char('c'), KeyModifiers::NONE), Some(Key::Char('c')));
-        assert_eq!(k(KeyCode::Char('Q'), KeyModifiers::SHIFT), Some(Key::Char('q')));
+        assert_eq!(
+            k(KeyCode::Char('c'), KeyModifiers::CONTROL),
+            Some(Key::CtrlC)
+        );
+        assert_eq!(
+            k(KeyCode::Char('c'), KeyModifiers::NONE),
+            Some(Key::Char('c'))
+        );
+        assert_eq!(
+            k(KeyCode::Char('Q'), KeyModifiers::SHIFT),
+            Some(Key::Char('q'))
+        );
         assert_eq!(k(KeyCode::F(1), KeyModifiers::NONE), None);
         let mut release = KeyEvent::new(KeyCode::Up, KeyModifiers::NONE);
         release.kind = KeyEventKind::Release;

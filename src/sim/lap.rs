@@ -302,9 +302,15 @@ pub fn run_lap(
             timeout_s: length / (0.25 * v_set) + 120.0,
         }
     };
-    let mut rep = run_lap_with(vehicle, course, &mut driver, &plan, opts, hook, &mut |_, _| {
-        LapFlow::Continue
-    })?;
+    let mut rep = run_lap_with(
+        vehicle,
+        course,
+        &mut driver,
+        &plan,
+        opts,
+        hook,
+        &mut |_, _| LapFlow::Continue,
+    )?;
     rep.target_kph = target_kph;
     rep.speed_loop = Some(speed_loop);
     Ok(rep)
@@ -332,8 +338,11 @@ pub fn run_lap_with<D: Driver + ?Sized>(
     };
     let length = course.length_m();
     let closed = course.is_closed();
-    let (start, measure_from, measure_len) =
-        (plan.start_station_m, plan.measure_from_m, plan.measure_len_m);
+    let (start, measure_from, measure_len) = (
+        plan.start_station_m,
+        plan.measure_from_m,
+        plan.measure_len_m,
+    );
     let p0 = course.point_at(start);
     let mut sim = Simulation::new(vehicle, opts.dt_s);
     sim.set_pose(Pose {

@@ -21,11 +21,19 @@ pub fn run_replay_lap(
     let mut driver = Replay::new(table);
     let end_s = driver.end_time_s();
     let plan = LapPlan::from_start(course, laps);
-    run_lap_with(vehicle, course, &mut driver, &plan, opts, hook, &mut |u, _| {
-        if u.sim.state.t >= end_s {
-            LapFlow::Stop
-        } else {
-            LapFlow::Continue
-        }
-    })
+    run_lap_with(
+        vehicle,
+        course,
+        &mut driver,
+        &plan,
+        opts,
+        hook,
+        &mut |u, _| {
+            if u.sim.state.t >= end_s {
+                LapFlow::Stop
+            } else {
+                LapFlow::Continue
+            }
+        },
+    )
 }
