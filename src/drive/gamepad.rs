@@ -37,21 +37,44 @@ impl GamepadInput {
     }
 }
 
+/// What matters of a gamepad event (gilrs's events carry a device code that only gilrs makes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PadEvent {
+    /// An analogue button (trigger) moved to a value in [0, 1].
+    Changed(Button, f32),
+    /// A stick axis moved to a value in [-1, 1].
+    Axis(Axis, f32),
+    /// A button went down.
+    Pressed(Button),
+}
+
+impl PadEvent {
+    /// The gilrs event's content, if it is one of the kinds used.
+    pub fn of(ev: EventType) -> Option<Self> {
+        Some(match ev {
+            EventType::ButtonChanged(b, v, _) => PadEvent::Changed(b, v),
+            EventType::AxisChanged(a, v, _) => PadEvent::Axis(a, v),
+            EventType::ButtonPressed(b, _) => PadEvent::Pressed(b),
+            _ => return None,
+        })
+    }
+}
+
 /// The input event a gamepad event stands for.
-pub fn event_of(ev: EventType) -> Option<InputEvent> {
+pub fn event_of(ev: PadEvent) -> Option<InputEvent> {
     let set = |control, value: f32| InputEvent::Set {
         control,
         value: f64::from(value),
     };
     Some(match ev {
-        EventType::ButtonChanged(Button::RightTrigger2, v, _) => set(Control::Throttle, v),
-        EventType::ButtonChanged(Button::LeftTrigger2, v, _) => set(Control::Brake, v),
+        PadEvent::Changed(Button::RightTrigger2, v) => set(Control::Throttle, v),
+        PadEvent::Changed(Button::LeftTrigger2, v) => set(Control::Brake, v),
         // gilrs: stick right is +1; the yoke's +1 is left.
-        EventType::AxisChanged(Axis::LeftStickX, v, _) => set(Control::Steer, -v),
-        EventType::ButtonPressed(Button::Start, _) => InputEvent::Action(Action::Pause),
-        EventType::ButtonPressed(Button::Select, _) => InputEvent::Action(Action::Reset),
-        EventType::ButtonPressed(Button::Mode, _) => InputEvent::Action(Action::Quit),
-        EventType::ButtonPressed(Button::South, _) => InputEvent::Action(Action::CentreSteer),
+        PadEvent::Axis(Axis::LeftStickX, v) => set(Control::Steer, -v),
+        PadEvent::Pressed(Button::Start) => InputEvent::Action(Action::Pause),
+        PadEvent::Pressed(Button::Select) => InputEvent::Action(Action::Reset),
+        PadEvent::Pressed(Button::Mode) => InputEvent::Action(Action::Quit),
+        PadEvent::Pressed(Button::South) => InputEvent::Action(Action::CentreSteer),
         _ => return None,
     })
 }
@@ -59,7 +82,7 @@ pub fn event_of(ev: EventType) -> Option<InputEvent> {
 impl InputSource for GamepadInput {
     fn poll(&mut self, _sim_time_s: f64, out: &mut Vec<InputEvent>) -> std::io::Result<()> {
         while let Some(ev) = self.gilrs.next_event() {
-            if let Some(e) = event_of(ev.event) {
+            if let Some(e) = PadEvent::of(ev.event).and_then(event_of) {
                 out.push(e);
             }
         }
@@ -70,29 +93,28 @@ impl InputSource for GamepadInput {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use gilrs::ev::Code;
 
     #[test]
     fn triggers_and_stick_set_targets() {
-        let code = Code::default();
         assert_eq!(
-            event_of(EventType::ButtonChanged(Button::RightTrigger2, 0.5, code)),
+            event_of(PadEvent::Changed(Button::RightTrigger2, 0.5)),
             Some(InputEvent::Set {
                 control: Control::Throttle,
                 value: 0.5
             })
         );
         assert_eq!(
-            event_of(EventType::AxisChanged(Axis::LeftStickX, 0.25, code)),
+            event_of(PadEvent::Axis(Axis::LeftStickX, 0.25)),
             Some(InputEvent::Set {
                 control: Control::Steer,
                 value: -0.25
             })
         );
         assert_eq!(
-            event_of(EventType::ButtonPressed(Button::Mode, code)),
+            event_of(PadEvent::Pressed(Button::Mode)),
             Some(InputEvent::Action(Action::Quit))
         );
-        assert_eq!(event_of(EventType::Connected), None);
+        assert_eq!(event_of(PadEvent::Axis(Axis::RightStickY, 1.0)), None);
+        assert_eq!(PadEvent::of(EventType::Connected), None);
     }
 }
