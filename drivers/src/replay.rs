@@ -137,8 +137,8 @@ impl ReplayTable {
                 ));
             }
             let mut v = [0.0; 4];
-            for k in 0..4 {
-                let text = fields[col[k]];
+            for (k, &c) in col.iter().enumerate() {
+                let text = fields[c];
                 let name = REPLAY_COLUMNS[k];
                 let (lo, hi, what) = ranges[k];
                 let x: f64 = text.parse().map_err(|_| {
@@ -151,7 +151,7 @@ impl ReplayTable {
                 if x.is_nan() {
                     return Err(err(n, Some(name), format!("NaN; expected {what}")));
                 }
-                if !x.is_finite() || x < lo || x > hi {
+                if !x.is_finite() || !(lo..=hi).contains(&x) {
                     return Err(err(
                         n,
                         Some(name),

@@ -82,12 +82,12 @@ pub fn hud_lines(s: &HudState) -> Vec<String> {
     let state = if s.paused { "PAUSED" } else { "driving" };
     let mut lines = vec![
         format!(
-            "tracksim drive  {}  attempt {}  t {:8.2} s  {}",
-            s.course, s.attempt, s.time_s, state
+            "tracksim drive  {}  attempt {}  t {:8.2} s  {state}",
+            s.course, s.attempt, s.time_s
         ),
         format!(
-            "speed {:6.1} km/h  target {:>6} km/h  engine {:5.0} rpm  range {}",
-            s.speed_kph, target, s.engine_rpm, s.range
+            "speed {:6.1} km/h  target {target:>6} km/h  engine {:5.0} rpm  range {}",
+            s.speed_kph, s.engine_rpm, s.range
         ),
         format!(
             "fuel {:7.3} L  cross-track {:+7.2} m  lap {:7.0} / {:.0} m ({:5.1} %)",

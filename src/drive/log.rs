@@ -54,11 +54,7 @@ impl InputLog {
     /// Writes one row: the controls given at `time_s`.
     pub fn row(&mut self, time_s: f64, c: Controls) {
         // `{}` prints an f64 with the shortest digits that parse back to the same value.
-        let r = writeln!(
-            self.out,
-            "{},{},{},{}",
-            time_s, c.throttle, c.brake, c.steer
-        );
+        let r = writeln!(self.out, "{time_s},{},{},{}", c.throttle, c.brake, c.steer);
         self.latch(r);
         self.last = Some((time_s, c));
         self.rows += 1;
