@@ -328,10 +328,8 @@ pub fn run_lap_with<D: Driver + ?Sized>(
     opts: &LapOptions,
     hook: &mut StepHook<'_>,
     on_update: &mut dyn FnMut(&LapUpdate<'_, '_>, &mut D) -> LapFlow,
-) -> Result<LapReport, ManeuverError> {
-    let surface = vehicle
-        .surface(&vehicle.default_surface)
-        .map_err(|e| ManeuverError::Infeasible(e.to_string()))?;
+) -> Result<LapReport, LapError> {
+    let surface = vehicle.surface(vehicle.default_surface)?;
     let level = Ground {
         grade: Grade::LEVEL,
         surface,

@@ -4,8 +4,8 @@
 
 use drivers::{Replay, ReplayTable};
 
-use super::lap::{run_lap_with, LapFlow, LapOptions, LapPlan, LapReport};
-use super::maneuver::{ManeuverError, StepHook};
+use super::lap::{run_lap_with, LapError, LapFlow, LapOptions, LapPlan, LapReport};
+use super::maneuver::StepHook;
 use crate::course::Course;
 use crate::vehicle::model::Vehicle;
 
@@ -17,7 +17,7 @@ pub fn run_replay_lap(
     laps: usize,
     opts: &LapOptions,
     hook: &mut StepHook<'_>,
-) -> Result<LapReport, ManeuverError> {
+) -> Result<LapReport, LapError> {
     let mut driver = Replay::new(table);
     let end_s = driver.end_time_s();
     let plan = LapPlan::from_start(course, laps);
