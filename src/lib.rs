@@ -32,6 +32,7 @@ pub mod calib;
 #[cfg(feature = "rerun")]
 pub mod cli;
 pub mod course;
+pub mod drive;
 pub mod files;
 pub mod inputs;
 pub mod parallel;
