@@ -27,6 +27,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod bracket;
 pub mod calib;
 pub mod cli;
 pub mod course;

@@ -11,8 +11,11 @@
 //! no throttle delivers enough torque, when the strokes would exceed the HSU limits, when a track
 //! force exceeds adhesion, or when the turn makes the footprint slide (`a_y >= mu g`).
 
+use std::fmt;
+
 use serde::Serialize;
 
+use crate::bracket::Bracket;
 use crate::units::{mps_to_kph, radps_to_rpm};
 use crate::vehicle::hull::resistance::{Grade, Resistance};
 use crate::vehicle::hull::steering::{SprocketForces, Steering, TurnInput};
@@ -28,13 +31,15 @@ const RATIO_EDGE: f64 = 1e-9;
 /// Differential stroke of the probe that measures `d(g_R - g_L)/dd` (exact for any size: the
 /// ratio is linear in the strokes).
 const PROBE_D: f64 = 0.1;
-/// Bisection steps on engine speed for the steer-boost fixed point and the speed-yield point
-/// (2^-50 of a ~250 rad/s bracket: below round-off of the strokes that depend on it).
-const SPEED_BISECTION_STEPS: usize = 50;
+/// The engine-speed searches of the steer-boost fixed point and the speed-yield point end at
+/// 2^-50 of their bracket (a ~250 rad/s bracket: below round-off of the strokes that depend on
+/// it), the width 50 bisection steps would leave.
+const SPEED_BISECTION_STEPS: i32 = 50;
 /// Stroke (and yoke) slack accepted at a limit: round-off of the bisections, not a physical margin.
 const STROKE_TOLERANCE: f64 = 1e-9;
-/// Bisection iterations on the throttle (2^-40 of the bracket).
-const BISECTION_STEPS: usize = 40;
+/// The throttle search ends at 2^-40 of the scan interval it starts from (the width 40
+/// bisection steps would leave).
+const BISECTION_STEPS: i32 = 40;
 
 /// A steady operating point, or why there is none.
 #[derive(Debug, Clone, Serialize)]
@@ -90,10 +95,107 @@ impl SteadyPoint {
     }
 }
 
+/// Why a throttle cannot hold the point. Kept as numbers and written out only for the point
+/// finally reported (the scans meet dozens of these per point).
+#[derive(Debug, Clone, Copy)]
+enum Reject {
+    /// The mean sprocket/engine ratio is outside the forward span.
+    RatioSpan { g_mean: f64, w: f64 },
+    /// The transmission has no solution.
+    NoSolution,
+    /// More yoke than the yoke gives.
+    Yoke { yoke: f64, d: f64 },
+    /// HSU strokes beyond the limit.
+    Strokes { e: [f64; 2], e_max: f64 },
+    /// The footprint slides laterally.
+    Skid { a_y: f64 },
+    /// A track force exceeds adhesion.
+    Adhesion { f: [f64; 2] },
+    /// Full throttle short of the torque the transmission needs.
+    NotEnoughPower { deficit_nm: f64 },
+    /// Nothing was found (no throttle evaluated to anything).
+    NoThrottle,
+}
+
+impl fmt::Display for Reject {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Reject::RatioSpan { g_mean, w } => write!(
+                f,
+                "the speed needs a sprocket/engine ratio of {g_mean:.4}, outside the forward ratio span at {:.0} rpm",
+                radps_to_rpm(w)
+            ),
+            Reject::NoSolution => f.write_str("transmission has no solution"),
+            Reject::Yoke { yoke, d } => write!(
+                f,
+                "the turn needs {:.2} of full yoke (differential stroke {:.2}), more than the yoke gives",
+                yoke.abs(),
+                d
+            ),
+            Reject::Strokes { e, e_max } => write!(
+                f,
+                "the turn needs HSU strokes {:.2} / {:.2}, beyond the {:.2} limit",
+                e[0], e[1], e_max
+            ),
+            Reject::Skid { a_y } => write!(
+                f,
+                "lateral acceleration {a_y:.2} m/s² exceeds what the surface holds (mu g): the footprint slides"
+            ),
+            Reject::Adhesion { f: t } => write!(
+                f,
+                "a track force ({:.1} / {:.1} kN) exceeds adhesion",
+                t[0] / 1e3,
+                t[1] / 1e3
+            ),
+            Reject::NotEnoughPower { deficit_nm } => write!(
+                f,
+                "not enough power: at full throttle the engine delivers {deficit_nm:.0} N·m less than the transmission needs"
+            ),
+            Reject::NoThrottle => f.write_str("no throttle holds this point"),
+        }
+    }
+}
+
+/// A held point in numbers (the [`SteadyPoint`] without its strings).
+#[derive(Debug, Clone, Copy)]
+struct Held {
+    throttle: f64,
+    engine_radps: f64,
+    range: usize,
+    stroke: [f64; 2],
+    pressure_pa: [f64; 2],
+    fuel_kgps: f64,
+    track_force_n: [f64; 2],
+    turn_moment_nm: f64,
+    transmission_loss_w: f64,
+}
+
+impl Held {
+    fn point(&self, v: &Vehicle, speed_mps: f64, grade: f64, radius_m: f64) -> SteadyPoint {
+        SteadyPoint {
+            feasible: true,
+            reason: None,
+            speed_kph: mps_to_kph(speed_mps),
+            grade_pct: grade * 100.0,
+            radius_m,
+            throttle: self.throttle,
+            engine_rpm: radps_to_rpm(self.engine_radps),
+            range: v.transmission.network.ranges[self.range].name.clone(),
+            stroke: self.stroke,
+            pressure_bar: [self.pressure_pa[0] / 1e5, self.pressure_pa[1] / 1e5],
+            fuel_rate_lph: self.fuel_kgps * 3600.0 / v.engine.fuel_density_kg_per_l(),
+            track_force_kn: [self.track_force_n[0] / 1e3, self.track_force_n[1] / 1e3],
+            turn_moment_knm: self.turn_moment_nm / 1e3,
+            transmission_loss_kw: self.transmission_loss_w / 1e3,
+        }
+    }
+}
+
 /// Everything a throttle gives at a fixed (V, grade, R): the torque residual and the point.
+#[derive(Debug, Clone, Copy)]
 struct Candidate {
     residual_nm: f64,
-    point: SteadyPoint,
+    point: Held,
 }
 
 /// The steady operating point at `speed_mps` (> 0), `grade` (rise/run) and `radius_m` (> 0;
@@ -113,7 +215,59 @@ pub fn steady_point(
 /// (tested against the fine scan in `tests/quasi_tables.rs`); 5x fewer evaluations.
 pub const QUASI_THROTTLE_SCAN: usize = 24;
 
-/// [`steady_point`] with a throttle scan of `scan` intervals (at least 1) before the bisection.
+/// What the throttle scan found at a fixed (V, grade, R).
+enum Scan {
+    /// Idle fuelling already holds the point (downhill).
+    Idle(Candidate),
+    /// The residual changes sign from `lo` (below) to `hi` (at or above zero) between two scan
+    /// throttles: `(throttle, candidate)` at each end.
+    Change((f64, Candidate), (f64, Candidate)),
+    /// No throttle holds the point; the last reason met.
+    Infeasible(Reject),
+}
+
+/// Scans `scan + 1` throttles from closed to full for the first sign change of the residual
+/// (the lowest throttle that holds the point).
+fn scan_throttle(eval: impl Fn(f64) -> Result<Candidate, Reject>, scan: usize) -> Scan {
+    let mut prev: Option<(f64, Candidate)> = None;
+    let mut last_reason = Reject::NoThrottle;
+    for i in 0..=scan {
+        let th = i as f64 / scan as f64;
+        match eval(th) {
+            Err(reason) => {
+                last_reason = reason;
+                prev = None;
+            }
+            Ok(c) => {
+                if let Some((th0, c0)) = prev {
+                    if c0.residual_nm < 0.0 && c.residual_nm >= 0.0 {
+                        return Scan::Change((th0, c0), (th, c));
+                    }
+                }
+                if c.residual_nm >= 0.0 && prev.is_none() && i == 0 {
+                    return Scan::Idle(c); // even idle fuelling holds it (downhill)
+                }
+                if c.residual_nm < 0.0 {
+                    last_reason = Reject::NotEnoughPower {
+                        deficit_nm: -c.residual_nm,
+                    };
+                }
+                prev = Some((th, c));
+            }
+        }
+    }
+    Scan::Infeasible(last_reason)
+}
+
+/// Checks a steady point's inputs; the reason when they are not usable.
+fn invalid_input(speed_mps: f64, grade: f64, radius_m: f64) -> Option<&'static str> {
+    let valid = speed_mps.is_finite() && speed_mps > 0.0 && grade.is_finite() && radius_m > 0.0;
+    (!valid).then_some("speed must be positive and finite, grade finite, radius positive")
+}
+
+/// [`steady_point`] with a throttle scan of `scan` intervals (at least 1) before the search for
+/// the lowest throttle that holds the point (a safeguarded regula falsi, [`Bracket`], down to
+/// 2^-40 of the scan interval).
 pub fn steady_point_scan(
     v: &Vehicle,
     speed_mps: f64,
@@ -124,62 +278,53 @@ pub fn steady_point_scan(
 ) -> SteadyPoint {
     let scan = scan.max(1);
     let (kph, gpct) = (mps_to_kph(speed_mps), grade * 100.0);
-    let valid = speed_mps.is_finite() && speed_mps > 0.0 && grade.is_finite() && radius_m > 0.0;
-    if !valid {
-        return SteadyPoint::infeasible(
-            kph,
-            gpct,
-            radius_m,
-            "speed must be positive and finite, grade finite, radius positive".into(),
-        );
+    if let Some(reason) = invalid_input(speed_mps, grade, radius_m) {
+        return SteadyPoint::infeasible(kph, gpct, radius_m, reason.into());
     }
     let controller = RatioController::new(&v.transmission.control, &v.schedule);
     let eval = |th: f64| candidate(v, &controller, speed_mps, grade, radius_m, surface, th);
-    // Scan for the first sign change of the residual (lowest throttle that holds the point).
-    let mut prev: Option<(f64, Candidate)> = None;
-    let mut last_reason = String::from("no throttle holds this point");
-    for i in 0..=scan {
-        let th = i as f64 / scan as f64;
-        match eval(th) {
-            Err(reason) => {
-                last_reason = reason;
-                prev = None;
-            }
-            Ok(c) => {
-                if let Some((th0, c0)) = &prev {
-                    if c0.residual_nm < 0.0 && c.residual_nm >= 0.0 {
-                        let (mut lo, mut hi) = (*th0, th);
-                        let mut best = c;
-                        for _ in 0..BISECTION_STEPS {
-                            let mid = 0.5 * (lo + hi);
-                            match eval(mid) {
-                                Ok(m) if m.residual_nm >= 0.0 => {
-                                    hi = mid;
-                                    best = m;
-                                }
-                                Ok(_) => lo = mid,
-                                Err(_) => lo = mid,
-                            }
-                        }
-                        return best.point;
+    let held = match scan_throttle(eval, scan) {
+        Scan::Idle(c) => c.point,
+        Scan::Change((th0, c0), (th1, c1)) => {
+            let tol = (th1 - th0) * 2f64.powi(-BISECTION_STEPS);
+            let mut b = Bracket::new(th0, c0.residual_nm, th1, c1.residual_nm, tol);
+            let mut best = c1;
+            while !b.done() {
+                let th = b.next();
+                match eval(th) {
+                    Ok(m) if m.residual_nm >= 0.0 => {
+                        b.high(th, m.residual_nm);
+                        best = m;
                     }
+                    Ok(m) => b.low(th, m.residual_nm),
+                    Err(_) => b.low_unknown(th),
                 }
-                if c.residual_nm >= 0.0 && prev.is_none() && i == 0 {
-                    return c.point; // even idle fuelling holds it (downhill)
-                }
-                last_reason = if c.residual_nm < 0.0 {
-                    format!(
-                        "not enough power: at full throttle the engine delivers {:.0} N·m less than the transmission needs",
-                        -c.residual_nm
-                    )
-                } else {
-                    last_reason
-                };
-                prev = Some((th, c));
             }
+            best.point
         }
+        Scan::Infeasible(reason) => {
+            return SteadyPoint::infeasible(kph, gpct, radius_m, reason.to_string());
+        }
+    };
+    held.point(v, speed_mps, grade, radius_m)
+}
+
+/// Whether [`steady_point_scan`] finds the point feasible, without solving for its throttle
+/// (the same scan; feasibility is settled once the scan brackets a throttle that holds it).
+pub fn steady_point_feasible(
+    v: &Vehicle,
+    speed_mps: f64,
+    grade: f64,
+    radius_m: f64,
+    surface: &Surface,
+    scan: usize,
+) -> bool {
+    if invalid_input(speed_mps, grade, radius_m).is_some() {
+        return false;
     }
-    SteadyPoint::infeasible(kph, gpct, radius_m, last_reason)
+    let controller = RatioController::new(&v.transmission.control, &v.schedule);
+    let eval = |th: f64| candidate(v, &controller, speed_mps, grade, radius_m, surface, th);
+    !matches!(scan_throttle(eval, scan.max(1)), Scan::Infeasible(_))
 }
 
 /// Range, mean and differential stroke for sprocket speeds `s` at engine speed `w`.
@@ -198,7 +343,7 @@ impl Kin {
 }
 
 /// The forward range whose ratio span holds the mean sprocket/engine ratio of `s` at `w`.
-fn slot_for(v: &Vehicle, s: [f64; 2], w: f64) -> Result<RangeSlot, String> {
+fn slot_for(v: &Vehicle, s: [f64; 2], w: f64) -> Result<RangeSlot, Reject> {
     let g_mean = 0.5 * (s[0] + s[1]) / w;
     let sched = &v.schedule;
     (0..sched.forward.len())
@@ -208,16 +353,11 @@ fn slot_for(v: &Vehicle, s: [f64; 2], w: f64) -> Result<RangeSlot, String> {
             let (lo, hi) = (rr.g_start().min(rr.g_end()), rr.g_start().max(rr.g_end()));
             (lo..=hi).contains(&g_mean)
         })
-        .ok_or_else(|| {
-            format!(
-                "the speed needs a sprocket/engine ratio of {g_mean:.4}, outside the forward ratio span at {:.0} rpm",
-                radps_to_rpm(w)
-            )
-        })
+        .ok_or(Reject::RatioSpan { g_mean, w })
 }
 
 /// Mean and differential stroke in `slot` for sprocket speeds `s` at engine speed `w`.
-fn kinematics_in(v: &Vehicle, slot: RangeSlot, s: [f64; 2], w: f64) -> Result<Kin, String> {
+fn kinematics_in(v: &Vehicle, slot: RangeSlot, s: [f64; 2], w: f64) -> Result<Kin, Reject> {
     let g = [s[0] / w, s[1] / w];
     let g_mean = 0.5 * (g[0] + g[1]);
     let rr = *v.schedule.ratio(slot);
@@ -229,7 +369,7 @@ fn kinematics_in(v: &Vehicle, slot: RangeSlot, s: [f64; 2], w: f64) -> Result<Ki
     let probe = v
         .transmission
         .sprocket_ratio(rr.range, [e_avg - PROBE_D, e_avg + PROBE_D])
-        .ok_or("transmission has no solution")?;
+        .ok_or(Reject::NoSolution)?;
     let per_d = (probe[1] - probe[0]) / PROBE_D;
     Ok(Kin {
         slot,
@@ -239,7 +379,7 @@ fn kinematics_in(v: &Vehicle, slot: RangeSlot, s: [f64; 2], w: f64) -> Result<Ki
     })
 }
 
-fn kinematics(v: &Vehicle, s: [f64; 2], w: f64) -> Result<Kin, String> {
+fn kinematics(v: &Vehicle, s: [f64; 2], w: f64) -> Result<Kin, Reject> {
     kinematics_in(v, slot_for(v, s, w)?, s, w)
 }
 
@@ -263,22 +403,31 @@ fn boost_fixed_point(
     controller: &RatioController,
     s: [f64; 2],
     w_base: f64,
-) -> Result<(f64, Kin), String> {
+) -> Result<(f64, Kin), Reject> {
     let target = |kin: &Kin| controller.engine_target_radps(w_base, yoke_for(v, kin));
     let kin = kinematics(v, s, w_base)?;
-    if target(&kin) <= w_base {
+    let t0 = target(&kin);
+    if t0 <= w_base {
         return Ok((w_base, kin));
     }
-    let (mut lo, mut hi) = (w_base, controller.engine_target_radps(w_base, 1.0));
-    for _ in 0..SPEED_BISECTION_STEPS {
-        let mid = 0.5 * (lo + hi);
-        if target(&kinematics(v, s, mid)?) > mid {
-            lo = mid;
+    // f(w) = w - h(w): negative at w_base, not negative at the largest target.
+    let hi = controller.engine_target_radps(w_base, 1.0);
+    let tol = (hi - w_base) * 2f64.powi(-SPEED_BISECTION_STEPS);
+    let mut b = Bracket::new(w_base, w_base - t0, hi, f64::NAN, tol);
+    let mut kin_hi = None;
+    while !b.done() {
+        let w = b.next();
+        let k = kinematics(v, s, w)?;
+        let f = w - target(&k);
+        if f < 0.0 {
+            b.low(w, f);
         } else {
-            hi = mid;
+            b.high(w, f);
+            kin_hi = Some(k);
         }
     }
-    Ok((hi, kinematics(v, s, hi)?))
+    let w = b.hi();
+    Ok((w, kin_hi.map_or_else(|| kinematics(v, s, w), Ok)?))
 }
 
 /// The steady state of the allocation's speed-yield rule (`RangeSchedule::allocate`).
@@ -295,7 +444,7 @@ fn speed_yield_point(
     slot: RangeSlot,
     s: [f64; 2],
     w_fp: f64,
-) -> Result<Option<(f64, Kin)>, String> {
+) -> Result<Option<(f64, Kin)>, Reject> {
     let rr = *v.schedule.ratio(slot);
     let e_max = v.schedule.e_max;
     let s_mean = 0.5 * (s[0] + s[1]);
@@ -303,23 +452,38 @@ fn speed_yield_point(
     let w_end = s_mean / rr.g_end() * (1.0 + RATIO_EDGE);
     let w_mid = s_mean / rr.g(0.5 * (rr.stroke_start + rr.stroke_end));
     let lo0 = w_fp.max(w_end);
-    if lo0 >= w_mid || kinematics_in(v, slot, s, w_mid)?.stroke_sum() > e_max {
+    if lo0 >= w_mid {
         return Ok(None);
     }
-    let (mut lo, mut hi) = (lo0, w_mid);
-    if kinematics_in(v, slot, s, lo)?.stroke_sum() <= e_max {
-        hi = lo;
-    } else {
-        for _ in 0..SPEED_BISECTION_STEPS {
-            let mid = 0.5 * (lo + hi);
-            if kinematics_in(v, slot, s, mid)?.stroke_sum() > e_max {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
+    let sum_mid = kinematics_in(v, slot, s, w_mid)?.stroke_sum();
+    if sum_mid > e_max {
+        return Ok(None);
+    }
+    let k0 = kinematics_in(v, slot, s, lo0)?;
+    let over = k0.stroke_sum() - e_max;
+    if over <= 0.0 {
+        return Ok(Some((lo0, k0)));
+    }
+    // f(w) = e_max - stroke_sum(w): negative at lo0, not negative at w_mid.
+    let tol = (w_mid - lo0) * 2f64.powi(-SPEED_BISECTION_STEPS);
+    let mut b = Bracket::new(lo0, -over, w_mid, e_max - sum_mid, tol);
+    let mut kin_hi = None;
+    while !b.done() {
+        let w = b.next();
+        let k = kinematics_in(v, slot, s, w)?;
+        let f = e_max - k.stroke_sum();
+        if f < 0.0 {
+            b.low(w, f);
+        } else {
+            b.high(w, f);
+            kin_hi = Some(k);
         }
     }
-    Ok(Some((hi, kinematics_in(v, slot, s, hi)?)))
+    let w = b.hi();
+    Ok(Some((
+        w,
+        kin_hi.map_or_else(|| kinematics_in(v, slot, s, w), Ok)?,
+    )))
 }
 
 /// Whether mean stroke `e_avg` is on the high-speed side of its range (the allocation's test).
@@ -335,7 +499,7 @@ fn candidate(
     radius: f64,
     surface: &Surface,
     th: f64,
-) -> Result<Candidate, String> {
+) -> Result<Candidate, Reject> {
     let dp = &v.drivetrain;
     let r = dp.sprocket_radius_m;
     let omega = if radius.is_finite() {
@@ -380,20 +544,16 @@ fn candidate(
     }
     let yoke = yoke_for(v, &kin);
     if yoke.abs() > 1.0 + STROKE_TOLERANCE {
-        return Err(format!(
-            "the turn needs {:.2} of full yoke (differential stroke {:.2}), more than the yoke gives",
-            yoke.abs(),
-            kin.d
-        ));
+        return Err(Reject::Yoke { yoke, d: kin.d });
     }
     let (rr, e_avg, d) = (kin.rr, kin.e_avg, kin.d);
     let t = &v.transmission;
     let e = [e_avg - d, e_avg + d];
     if e.iter().any(|x| x.abs() > sched.e_max + STROKE_TOLERANCE) {
-        return Err(format!(
-            "the turn needs HSU strokes {:.2} / {:.2}, beyond the {:.2} limit",
-            e[0], e[1], sched.e_max
-        ));
+        return Err(Reject::Strokes {
+            e,
+            e_max: sched.e_max,
+        });
     }
     let m = v.hull.mass_kg;
     let gr = Grade::from_fraction(grade);
@@ -407,10 +567,9 @@ fn candidate(
         yaw_rate_radps: omega,
     });
     if turn.lateral_skid {
-        return Err(format!(
-            "lateral acceleration {:.2} m/s² exceeds what the surface holds (mu g): the footprint slides",
-            turn.lateral_accel_mps2
-        ));
+        return Err(Reject::Skid {
+            a_y: turn.lateral_accel_mps2,
+        });
     }
     let rx = v.resistance.rolling_force_n(m, speed, gr, surface)
         + Resistance::grade_force_n(m, gr)
@@ -427,36 +586,24 @@ fn candidate(
         surface.mu_adhesion,
     );
     if adh.left_exceeded || adh.right_exceeded {
-        return Err(format!(
-            "a track force ({:.1} / {:.1} kN) exceeds adhesion",
-            f[0] / 1e3,
-            f[1] / 1e3
-        ));
+        return Err(Reject::Adhesion { f });
     }
     let ts = [r * f[0], r * f[1]];
-    let op = t
-        .evaluate(rr.range, w, e, ts)
-        .ok_or("transmission has no solution")?;
+    let op = t.evaluate(rr.range, w, e, ts).ok_or(Reject::NoSolution)?;
     let eng = v.engine.torque(w, th);
     let fuel = v.engine.fuel_rate_kgps(w, &eng);
-    let name = t.network.ranges[rr.range].name.clone();
     Ok(Candidate {
         residual_nm: eng.net_nm - op.input_torque_nm,
-        point: SteadyPoint {
-            feasible: true,
-            reason: None,
-            speed_kph: mps_to_kph(speed),
-            grade_pct: grade * 100.0,
-            radius_m: radius,
+        point: Held {
             throttle: th,
-            engine_rpm: radps_to_rpm(w),
-            range: name,
+            engine_radps: w,
+            range: rr.range,
             stroke: e,
-            pressure_bar: [op.pressure_pa[0] / 1e5, op.pressure_pa[1] / 1e5],
-            fuel_rate_lph: fuel * 3600.0 / v.engine.fuel_density_kg_per_l(),
-            track_force_kn: [f[0] / 1e3, f[1] / 1e3],
-            turn_moment_knm: turn.moment_nm / 1e3,
-            transmission_loss_kw: op.losses.total_w() / 1e3,
+            pressure_pa: op.pressure_pa,
+            fuel_kgps: fuel,
+            track_force_n: f,
+            turn_moment_nm: turn.moment_nm,
+            transmission_loss_w: op.losses.total_w(),
         },
     })
 }
