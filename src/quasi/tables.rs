@@ -9,10 +9,13 @@
 //! speed is capped by the speed-on-grade and speed-in-turn tables, and at a cap it falls back
 //! to an exact steady solve (see [`SteadyTables::fuel_lph`]).
 
+use std::collections::HashMap;
+use std::sync::Mutex;
+
 use serde::Serialize;
 
 use super::axis::{trilinear, Axis};
-use crate::analysis::steady::{steady_point_scan, QUASI_THROTTLE_SCAN};
+use crate::analysis::steady::{steady_point_feasible, steady_point_scan, QUASI_THROTTLE_SCAN};
 use crate::vehicle::hull::surface::Surface;
 use crate::vehicle::model::Vehicle;
 
@@ -109,8 +112,11 @@ pub struct TableStats {
     pub build_s: f64,
 }
 
+/// The exact solves of [`SteadyTables::fuel_lph`], by the bits of `(speed, grade, |k|)`.
+type ExactSolves = HashMap<[u64; 3], Option<(f64, f64)>>;
+
 /// Fuel-rate and speed-limit tables of one vehicle on one surface.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct SteadyTables {
     axes: TableAxes,
     surface: Surface,
@@ -121,6 +127,24 @@ pub struct SteadyTables {
     /// Highest steady level speed per curvature node, m/s.
     speed_in_turn_mps: Vec<f64>,
     stats: TableStats,
+    /// Exact solves done so far. The laps at every target meet the same capped points (a cap
+    /// depends on the grade and the curvature, not on the target), so each is solved once per
+    /// process; the result is the same function of its inputs either way.
+    exact: Mutex<ExactSolves>,
+}
+
+impl Clone for SteadyTables {
+    fn clone(&self) -> Self {
+        Self {
+            axes: self.axes,
+            surface: self.surface,
+            fuel_lph: self.fuel_lph.clone(),
+            speed_on_grade_mps: self.speed_on_grade_mps.clone(),
+            speed_in_turn_mps: self.speed_in_turn_mps.clone(),
+            stats: self.stats,
+            exact: Mutex::new(self.exact_solves().clone()),
+        }
+    }
 }
 
 fn radius(k: f64) -> f64 {
@@ -174,13 +198,17 @@ impl SteadyTables {
                 f64::NAN
             }
         });
+        // The limits need only whether a point can be held, not its throttle.
+        let holds = |speed: f64, grade: f64, k: f64| {
+            steady_point_feasible(v, speed, grade, radius(k), surface, QUASI_THROTTLE_SCAN)
+        };
         let limits = crate::parallel::map(ng + nk, threads, |i| {
             if i < ng {
                 let g = axes.grade.node(i);
-                highest_speed(|s| steady(s, g, 0.0).feasible)
+                highest_speed(|s| holds(s, g, 0.0))
             } else {
                 let k = axes.curvature_per_m.node(i - ng);
-                highest_speed(|s| steady(s, 0.0, k).feasible)
+                highest_speed(|s| holds(s, 0.0, k))
             }
         });
         let infeasible = fuel_lph.iter().filter(|x| x.is_nan()).count();
@@ -195,7 +223,14 @@ impl SteadyTables {
                 build_s: t0.elapsed().as_secs_f64(),
             },
             fuel_lph,
+            exact: Mutex::new(HashMap::new()),
         }
+    }
+
+    /// The memo of exact solves (a poisoned lock only means another thread panicked mid-insert
+    /// of a complete value, so the map is still consistent).
+    fn exact_solves(&self) -> std::sync::MutexGuard<'_, ExactSolves> {
+        self.exact.lock().unwrap_or_else(|e| e.into_inner())
     }
 
     /// The axes.
@@ -244,7 +279,8 @@ impl SteadyTables {
     /// came from the table (`true`) or from an exact solve. Near a cap a table corner can be
     /// infeasible, and the caps (level turns, straight grades) do not know a turn on a grade;
     /// then the point is solved exactly, backing the speed off in 2 % steps until it can be
-    /// held. `None` if not even half the speed can be held.
+    /// held. `None` if not even half the speed can be held. `v` is the vehicle the tables were
+    /// built for (exact solves are kept for the next call at the same point).
     pub fn fuel_lph(
         &self,
         v: &Vehicle,
@@ -260,18 +296,23 @@ impl SteadyTables {
         if let Some(f) = trilinear(&self.fuel_lph, ax, [speed, grade, k.abs()]) {
             return Some((f, speed, true));
         }
+        let key = [speed.to_bits(), grade.to_bits(), k.abs().to_bits()];
+        if let Some(&found) = self.exact_solves().get(&key) {
+            return found.map(|(f, s)| (f, s, false));
+        }
+        let found = self.exact_fuel_lph(v, speed, grade, k.abs());
+        self.exact_solves().insert(key, found);
+        found.map(|(f, s)| (f, s, false))
+    }
+
+    /// The exact steady fuel rate near `(speed, grade, |k|)`, backing the speed off in 2 % steps
+    /// until it can be held: `(L/h, m/s)`.
+    fn exact_fuel_lph(&self, v: &Vehicle, speed: f64, grade: f64, k: f64) -> Option<(f64, f64)> {
         let mut s = speed;
         for _ in 0..EDGE_BACKOFF_TRIES {
-            let p = steady_point_scan(
-                v,
-                s,
-                grade,
-                radius(k.abs()),
-                &self.surface,
-                QUASI_THROTTLE_SCAN,
-            );
+            let p = steady_point_scan(v, s, grade, radius(k), &self.surface, QUASI_THROTTLE_SCAN);
             if p.feasible {
-                return Some((p.fuel_rate_lph, s, false));
+                return Some((p.fuel_rate_lph, s));
             }
             s *= EDGE_BACKOFF;
         }
