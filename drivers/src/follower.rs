@@ -152,7 +152,12 @@ impl PathFollower {
     fn allowed_speed(&self, path: &dyn crate::PathPreview, station: f64) -> f64 {
         let len = path.length_m();
         let s = if path.is_closed() {
-            station.rem_euclid(len)
+            // `rem_euclid` returns a station already on the loop unchanged (skip its `fmod`)
+            if (0.0..len).contains(&station) {
+                station
+            } else {
+                station.rem_euclid(len)
+            }
         } else {
             station.clamp(0.0, len)
         };

@@ -60,7 +60,13 @@ pub trait PathPreview: Sync {
 }
 
 /// Wraps an angle to (-pi, pi].
+#[inline]
 pub fn wrap_angle(a: f64) -> f64 {
+    // Most angles are in range already; `a % TAU` returns them unchanged, so skip the division
+    // (a libm `fmod` call) for them. The result is the same bits either way.
+    if a > -std::f64::consts::PI && a <= std::f64::consts::PI {
+        return a;
+    }
     let two_pi = std::f64::consts::TAU;
     let mut w = a % two_pi;
     if w <= -std::f64::consts::PI {
@@ -84,5 +90,33 @@ mod tests {
         }
         assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
         assert!((wrap_angle(PI) - PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_in_range_shortcut_gives_the_bits_of_the_remainder() {
+        let by_remainder = |a: f64| {
+            let mut w = a % (2.0 * PI);
+            if w <= -PI {
+                w += 2.0 * PI;
+            } else if w > PI {
+                w -= 2.0 * PI;
+            }
+            w
+        };
+        for i in -4000..=4000 {
+            let a = i as f64 * 1e-3 * PI;
+            assert_eq!(wrap_angle(a).to_bits(), by_remainder(a).to_bits(), "{a}");
+        }
+        for a in [
+            PI,
+            -PI,
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            PI.next_up(),
+            (-PI).next_down(),
+        ] {
+            assert_eq!(wrap_angle(a).to_bits(), by_remainder(a).to_bits(), "{a}");
+        }
     }
 }

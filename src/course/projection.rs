@@ -40,7 +40,12 @@ fn locate(s: &Samples, station_m: f64) -> (usize, f64) {
     let n = s.intervals();
     let len = s.length_m();
     let st = if s.closed {
-        station_m.rem_euclid(len)
+        // `rem_euclid` returns a station already on the loop unchanged; skip its libm `fmod`
+        if (0.0..len).contains(&station_m) {
+            station_m
+        } else {
+            station_m.rem_euclid(len)
+        }
     } else {
         station_m.clamp(0.0, len)
     };
