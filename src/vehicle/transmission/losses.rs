@@ -19,7 +19,6 @@ use std::f64::consts::PI;
 use super::network::GearNetwork;
 use super::range_map::{RangeMap, PORTS};
 use super::spec::{HsuSpec, LossSpec};
-use super::torque::reaction;
 use crate::units::rpm_to_radps;
 
 /// One HSU's constants, in SI.
@@ -145,11 +144,72 @@ struct MeshRow {
     loss_fraction: f64,
 }
 
+/// Rows handled together: the same coefficient of every row side by side, so the step loop's
+/// dot products run across rows in vector registers.
+const LANES: usize = 8;
+
+/// Up to [`LANES`] mesh rows stored coefficient by coefficient (rows past the last are zero and
+/// add nothing).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct MeshBlock {
+    reaction: [[f64; LANES]; PORTS],
+    relative_speed: [[f64; LANES]; 3],
+    loss_fraction: [f64; LANES],
+}
+
+impl MeshBlock {
+    fn blocks(rows: &[MeshRow]) -> Vec<Self> {
+        rows.chunks(LANES)
+            .map(|chunk| {
+                let mut b = Self {
+                    reaction: [[0.0; LANES]; PORTS],
+                    relative_speed: [[0.0; LANES]; 3],
+                    loss_fraction: [0.0; LANES],
+                };
+                for (l, r) in chunk.iter().enumerate() {
+                    for p in 0..PORTS {
+                        b.reaction[p][l] = r.reaction[p];
+                    }
+                    for c in 0..3 {
+                        b.relative_speed[c][l] = r.relative_speed[c];
+                    }
+                    b.loss_fraction[l] = r.loss_fraction;
+                }
+                b
+            })
+            .collect()
+    }
+
+    /// Each row's loss `(1 - eta) |lambda v|`, with `lambda = reaction . t` and
+    /// `v = relative_speed . u` summed port by port in the order of a row-wise dot product
+    /// ([`super::torque::reaction`]), so every row gives the same bits as it would alone.
+    #[inline]
+    fn losses_w(&self, t: &[f64; PORTS], u: [f64; 3]) -> [f64; LANES] {
+        let mut lam = [0.0; LANES];
+        for l in 0..LANES {
+            lam[l] = self.reaction[0][l] * t[0];
+        }
+        for p in 1..PORTS {
+            for l in 0..LANES {
+                lam[l] += self.reaction[p][l] * t[p];
+            }
+        }
+        let mut out = [0.0; LANES];
+        for l in 0..LANES {
+            let v = self.relative_speed[0][l] * u[0]
+                + self.relative_speed[1][l] * u[1]
+                + self.relative_speed[2][l] * u[2];
+            out[l] = self.loss_fraction[l] * (lam[l] * v).abs();
+        }
+        out
+    }
+}
+
 /// The precomputed loss rows of one range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RangeLosses {
-    planetary: Vec<MeshRow>,
-    gears: Vec<MeshRow>,
+    planetary: Vec<MeshBlock>,
+    gears: Vec<MeshBlock>,
 }
 
 impl RangeLosses {
@@ -157,7 +217,7 @@ impl RangeLosses {
     /// permanent equations list the planetaries first, then the gear trains.
     pub fn new(net: &GearNetwork, map: &RangeMap) -> Self {
         let np = net.planetaries.len();
-        let planetary = net
+        let planetary: Vec<MeshRow> = net
             .planetaries
             .iter()
             .enumerate()
@@ -170,7 +230,7 @@ impl RangeLosses {
                 }
             })
             .collect();
-        let gears = net
+        let gears: Vec<MeshRow> = net
             .gears
             .iter()
             .enumerate()
@@ -180,19 +240,24 @@ impl RangeLosses {
                 loss_fraction: 1.0 - g.efficiency,
             })
             .collect();
-        Self { planetary, gears }
+        Self {
+            planetary: MeshBlock::blocks(&planetary),
+            gears: MeshBlock::blocks(&gears),
+        }
     }
 
-    /// Planetary and gear-train loss power for port torques `t` and coordinates `u`.
+    /// Planetary and gear-train loss power for port torques `t` and coordinates `u`: the sum of
+    /// the rows' losses in row order.
     #[inline]
     pub fn mesh_losses_w(&self, t: &[f64; PORTS], u: [f64; 3]) -> (f64, f64) {
-        let sum = |rows: &[MeshRow]| -> f64 {
-            rows.iter()
-                .map(|r| {
-                    let lam = reaction(&r.reaction, t);
-                    r.loss_fraction * (lam * dot3(&r.relative_speed, u)).abs()
-                })
-                .sum()
+        let sum = |blocks: &[MeshBlock]| -> f64 {
+            let mut total = -0.0;
+            for b in blocks {
+                for w in b.losses_w(t, u) {
+                    total += w;
+                }
+            }
+            total
         };
         (sum(&self.planetary), sum(&self.gears))
     }
@@ -227,14 +292,58 @@ impl FixedLosses {
     }
 }
 
-#[inline]
-fn dot3(a: &[f64; 3], u: [f64; 3]) -> f64 {
-    a[0] * u[0] + a[1] * u[1] + a[2] * u[2]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn blocked_mesh_losses_are_the_bits_of_the_row_by_row_sums() {
+        use super::super::torque::reaction;
+        let v = crate::vehicle::model::Vehicle::bradley().unwrap();
+        let t = &v.transmission;
+        let net = &t.network;
+        let np = net.planetaries.len();
+        for (r, map) in t.maps.iter().enumerate() {
+            let mut planetary = Vec::new();
+            for (i, p) in net.planetaries.iter().enumerate() {
+                let (a, b) = (map.speed[p.sun], map.speed[p.carrier]);
+                let rel = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+                planetary.push((map.reaction[i], rel, 1.0 - p.mesh_efficiency));
+            }
+            let gears: Vec<_> = net
+                .gears
+                .iter()
+                .enumerate()
+                .map(|(j, g)| (map.reaction[np + j], map.speed[g.to], 1.0 - g.efficiency))
+                .collect();
+            let row_sum =
+                |rows: &[([f64; PORTS], [f64; 3], f64)], p: &[f64; PORTS], u: [f64; 3]| {
+                    rows.iter()
+                        .map(|(re, sp, lf)| {
+                            let lam = reaction(re, p);
+                            lf * (lam * (sp[0] * u[0] + sp[1] * u[1] + sp[2] * u[2])).abs()
+                        })
+                        .sum::<f64>()
+                };
+            for k in 0..50 {
+                let x = k as f64;
+                let ports: [f64; PORTS] =
+                    std::array::from_fn(|i| 300.0 * (0.7 * x + 1.3 * i as f64).sin());
+                let u = [200.0 + x, 37.0 * (x * 0.3).cos(), -51.0 * (x * 0.17).sin()];
+                let (pl, ge) = t.range_losses[r].mesh_losses_w(&ports, u);
+                assert_eq!(
+                    pl.to_bits(),
+                    row_sum(&planetary, &ports, u).to_bits(),
+                    "range {r}"
+                );
+                assert_eq!(
+                    ge.to_bits(),
+                    row_sum(&gears, &ports, u).to_bits(),
+                    "range {r}"
+                );
+            }
+        }
+    }
 
     fn hsu() -> HsuModel {
         HsuModel::from_spec(&HsuSpec {
