@@ -157,7 +157,9 @@ mod tests {
     #[test]
     fn brackets_the_root_of_smooth_functions_in_far_fewer_steps_than_bisection() {
         let tol = 2f64.powi(-40);
-        let cases: [(&dyn Fn(f64) -> f64, f64, f64, f64); 3] = [
+        // (function, bracket low, bracket high, root)
+        type Case<'a> = (&'a dyn Fn(f64) -> f64, f64, f64, f64);
+        let cases: [Case; 3] = [
             (&|x| x * x - 2.0, 0.0, 2.0, 2f64.sqrt()),
             (&|x| x.exp() - 3.0, 0.0, 5.0, 3f64.ln()),
             (&|x| x.powi(5) - 0.3, 0.0, 1.0, 0.3f64.powf(0.2)),

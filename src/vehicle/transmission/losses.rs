@@ -184,6 +184,7 @@ impl MeshBlock {
     /// `v = relative_speed . u` summed port by port in the order of a row-wise dot product
     /// ([`super::torque::reaction`]), so every row gives the same bits as it would alone.
     #[inline]
+    #[allow(clippy::needless_range_loop)] // lane-indexed loops over fixed arrays: they vectorize
     fn losses_w(&self, t: &[f64; PORTS], u: [f64; 3]) -> [f64; LANES] {
         let mut lam = [0.0; LANES];
         for l in 0..LANES {
