@@ -28,6 +28,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod bracket;
 pub mod calib;
 #[cfg(feature = "rerun")]
 pub mod cli;
