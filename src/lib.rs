@@ -19,6 +19,8 @@
 //! | [`cli`] | clap commands, table and JSON output |
 //! | [`files`] | writing result files whole (beside, then renamed) |
 //! | [`parallel`] | deterministic parallel map over indices (scoped threads) |
+//! | [`bands`] | parameter bands in the vehicle, course and driver files: syntax, checks, stripping, sampling into a file |
+//! | [`ensemble`] | the model over samples of the bands: design, percentiles, sensitivity, shards |
 //! | [`validate`] | spec validation helpers and the error that names file, key and allowed range |
 //! | [`units`] | unit conversions and physical constants |
 //!
@@ -27,9 +29,11 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod bands;
 pub mod calib;
 pub mod cli;
 pub mod course;
+pub mod ensemble;
 pub mod files;
 pub mod parallel;
 pub mod plot;

@@ -127,8 +127,11 @@ impl<'a> Checker<'a> {
 }
 
 /// Parses TOML text into `T`, naming `file` in the error (the TOML error carries line and column).
+/// Band keys (`NAME_band = { ... }`, see [`crate::bands`]) are checked and stripped first, so
+/// the spec structs never see them.
 pub fn parse_toml<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T, SpecError> {
-    toml::from_str(text).map_err(|e| SpecError::Parse {
+    let text = crate::bands::syntax::strip(file, text)?;
+    toml::from_str(&text).map_err(|e| SpecError::Parse {
         file: file.to_string(),
         message: e.to_string(),
     })

@@ -3,9 +3,11 @@
 //! Every command prints a table for people and, with `--json`, one JSON object for scripts.
 //! Errors go to stderr with the file, key or line they concern and exit with status 1.
 
+mod bands;
 mod calibrate;
 mod compare;
 mod course_arg;
+mod ensemble;
 mod lap;
 mod maneuver;
 mod performance;
@@ -76,6 +78,15 @@ pub enum Command {
     /// parallel, in one table with the paper's Table 1 (average speed km/h, fuel L/100 km,
     /// steering delta %, differences %) and a per-lap fuel breakdown (L).
     Compare(compare::CompareArgs),
+    /// Table 1 as bands: the quasi-dynamic method over a scrambled Sobol sample of the vehicle
+    /// and course bands; per target P5-P50-P95 of average speed (km/h), fuel (L/100 km) and the
+    /// steering delta (%), the paper's percentile among the samples, first-order sensitivity
+    /// indices; `--shard I/N --out FILE` and `ensemble merge FILE...` split and join a run.
+    Ensemble(ensemble::EnsembleArgs),
+    /// Lists every parameter band of the vehicle, course and driver files: nominal, low and
+    /// high (in the value's units, or a factor / offset for a whole-curve scale / shift), the
+    /// distribution and the band's source.
+    Bands(bands::BandsArgs),
     /// Measures the speed loop by relay feedback at each target speed (km/h) and writes the
     /// driver file with the gain schedule (Ku, Tu, bias throttle) and the tuning rule; every
     /// other parameter is copied from the input driver file.
@@ -107,6 +118,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Tune(args)) => tune::run(&vehicle, &args),
         Some(Command::Performance(args)) => performance::run_performance(&vehicle, &args),
         Some(Command::Compare(args)) => compare::run(&vehicle, &args),
+        Some(Command::Bands(args)) => bands::run(&vehicle, &args),
+        Some(Command::Ensemble(args)) => ensemble::run(&vehicle, &args),
         None => compare::run(&vehicle, &compare::CompareArgs::bare()),
     }
 }

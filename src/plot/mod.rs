@@ -1,5 +1,5 @@
 //! PNG line charts of named series (plotters, bitmap backend), for `tracksim performance --plots`
-//! and `tracksim compare --plots`.
+//! and `tracksim compare --plots`, and the fan and tornado charts of `tracksim ensemble --plots`.
 //!
 //! A chart is a title, axis labels with their units, and a slice of [`Series`], each drawn as a
 //! line, a dashed line or markers (published reference values, say). Text is drawn with a font
@@ -7,6 +7,7 @@
 
 pub mod chart;
 pub mod compare;
+pub mod ensemble;
 pub mod error;
 pub mod font;
 pub mod performance;

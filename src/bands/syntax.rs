@@ -1,0 +1,340 @@
+//! Finding, checking and stripping the `NAME_band = { ... }` keys of a TOML file.
+//!
+//! Stripping blanks each band's `key = { ... }` with spaces in place (newlines kept), so the
+//! parser's line and column in a later error still point into the file as written.
+
+use std::borrow::Cow;
+use std::ops::Range;
+
+use toml_edit::{ImDocument, Item, TableLike, Value};
+
+use super::{Applies, Distribution, Parameter};
+use crate::validate::SpecError;
+
+/// The suffix that makes a key a band.
+pub const BAND_SUFFIX: &str = "_band";
+
+/// The fields a band may have.
+const FIELDS: [&str; 6] = ["low", "high", "distribution", "applies", "source", "name"];
+
+/// One band found in a file, with where its text sits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Found {
+    /// The checked band.
+    pub parameter: Parameter,
+    /// Byte range of `key = { ... }` in the text.
+    pub span: Range<usize>,
+}
+
+/// The number (or numbers) a band belongs to.
+fn numbers(item: Option<&Item>) -> Option<Vec<f64>> {
+    let v = item?.as_value()?;
+    let num = |v: &Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+    if let Some(x) = num(v) {
+        return Some(vec![x]);
+    }
+    let a = v.as_array()?;
+    a.iter().map(num).collect::<Option<Vec<f64>>>()
+}
+
+fn join(prefix: &str, key: &str) -> String {
+    if prefix.is_empty() {
+        key.to_string()
+    } else {
+        format!("{prefix}.{key}")
+    }
+}
+
+/// Reads and checks one band's inline table.
+fn read_band(
+    file: &str,
+    base_key: &str,
+    band: &toml_edit::InlineTable,
+    base: Option<&Item>,
+) -> Result<Parameter, SpecError> {
+    let band_key = format!("{base_key}{BAND_SUFFIX}");
+    let err = |m: String| SpecError::Invalid {
+        file: file.to_string(),
+        key: band_key.clone(),
+        message: m,
+    };
+    for (k, _) in band.iter() {
+        if !FIELDS.contains(&k) {
+            return Err(err(format!(
+                "unknown field `{k}`; a band has {}",
+                FIELDS.join(", ")
+            )));
+        }
+    }
+    let num = |k: &str| -> Result<f64, SpecError> {
+        let v = band
+            .get(k)
+            .ok_or_else(|| err(format!("needs `{k}` (a number)")))?;
+        v.as_float()
+            .or_else(|| v.as_integer().map(|i| i as f64))
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| err(format!("`{k}` must be a finite number")))
+    };
+    let text = |k: &str| -> Result<Option<String>, SpecError> {
+        match band.get(k) {
+            None => Ok(None),
+            Some(v) => v
+                .as_str()
+                .map(|s| Some(s.to_string()))
+                .ok_or_else(|| err(format!("`{k}` must be a string"))),
+        }
+    };
+    let (low, high) = (num("low")?, num("high")?);
+    let distribution = match text("distribution")? {
+        None => Distribution::Uniform,
+        Some(s) => Distribution::parse(&s).ok_or_else(|| {
+            err(format!(
+                "distribution `{s}` is not one of uniform, triangular, normal, lognormal"
+            ))
+        })?,
+    };
+    let applies = match text("applies")? {
+        None => Applies::Value,
+        Some(s) => Applies::parse(&s)
+            .ok_or_else(|| err(format!("applies `{s}` is not one of value, scale, shift")))?,
+    };
+    let source = text("source")?
+        .filter(|s| !s.trim().is_empty())
+        .ok_or_else(|| err("needs `source`: a [@tag] citation or `estimate: reasoning`".into()))?;
+    let values = numbers(base).ok_or_else(|| {
+        err(format!(
+            "belongs to `{base_key}`, which must be a number{} in the same table",
+            if applies == Applies::Value {
+                ""
+            } else {
+                " or an array of numbers"
+            }
+        ))
+    })?;
+    if applies == Applies::Value && values.len() != 1 {
+        return Err(err(format!(
+            "`{base_key}` is an array: give `applies = \"scale\"` or `\"shift\"`"
+        )));
+    }
+    if low > high {
+        return Err(err(format!("low {low} is above high {high}")));
+    }
+    if distribution == Distribution::Lognormal && low <= 0.0 {
+        return Err(err(format!("a lognormal band needs low > 0, found {low}")));
+    }
+    let nominal = applies.neutral(values[0]);
+    if !(low..=high).contains(&nominal) {
+        let what = match applies {
+            Applies::Value => "the value",
+            Applies::Scale => "the neutral factor",
+            Applies::Shift => "the neutral offset",
+        };
+        return Err(err(format!(
+            "{what} {nominal} of `{base_key}` lies outside the band [{low}, {high}]"
+        )));
+    }
+    Ok(Parameter {
+        name: text("name")?.unwrap_or_else(|| base_key.to_string()),
+        file: file.to_string(),
+        key: base_key.to_string(),
+        nominal,
+        low,
+        high,
+        distribution,
+        applies,
+        source,
+    })
+}
+
+fn walk(
+    file: &str,
+    node: &dyn TableLike,
+    prefix: &str,
+    out: &mut Vec<Found>,
+) -> Result<(), SpecError> {
+    for (k, item) in node.iter() {
+        let path = join(prefix, k);
+        if let Some(base) = k.strip_suffix(BAND_SUFFIX) {
+            if let Some(band) = item.as_value().and_then(Value::as_inline_table) {
+                let base_key = join(prefix, base);
+                let parameter = read_band(file, &base_key, band, node.get(base))?;
+                let start = node.key(k).and_then(|key| key.span()).map(|s| s.start);
+                let end = item.span().map(|s| s.end);
+                let (Some(start), Some(end)) = (start, end) else {
+                    // a band inside a dotted key or built in memory has no span to blank
+                    return Err(SpecError::Invalid {
+                        file: file.to_string(),
+                        key: path,
+                        message: "a band must be written `KEY_band = { ... }` on its own line"
+                            .into(),
+                    });
+                };
+                out.push(Found {
+                    parameter,
+                    span: start..end,
+                });
+                continue;
+            }
+            if item.is_table() || item.is_array_of_tables() {
+                return Err(SpecError::Invalid {
+                    file: file.to_string(),
+                    key: path,
+                    message: "a band must be an inline table `KEY_band = { low = .., high = .., \
+                              source = \"..\" }`"
+                        .into(),
+                });
+            }
+        }
+        walk_item(file, item, &path, out)?;
+    }
+    Ok(())
+}
+
+fn walk_item(file: &str, item: &Item, path: &str, out: &mut Vec<Found>) -> Result<(), SpecError> {
+    match item {
+        Item::Table(t) => walk(file, t, path, out),
+        Item::ArrayOfTables(a) => {
+            for (i, t) in a.iter().enumerate() {
+                walk(file, t, &format!("{path}[{i}]"), out)?;
+            }
+            Ok(())
+        }
+        Item::Value(Value::InlineTable(t)) => walk(file, t, path, out),
+        Item::Value(Value::Array(a)) => {
+            for (i, v) in a.iter().enumerate() {
+                if let Some(t) = v.as_inline_table() {
+                    walk(file, t, &format!("{path}[{i}]"), out)?;
+                }
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Every band of `text` (file `file`), checked, in file order. Text that is not TOML has none
+/// (the spec loader reports the parse error).
+pub fn find(file: &str, text: &str) -> Result<Vec<Found>, SpecError> {
+    if !text.contains(BAND_SUFFIX) {
+        return Ok(Vec::new());
+    }
+    let Ok(doc) = ImDocument::parse(text) else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::new();
+    walk(file, doc.as_table(), "", &mut out)?;
+    out.sort_by_key(|f| f.span.start);
+    Ok(out)
+}
+
+/// The bands of `text` as parameters.
+pub fn parameters(file: &str, text: &str) -> Result<Vec<Parameter>, SpecError> {
+    Ok(find(file, text)?.into_iter().map(|f| f.parameter).collect())
+}
+
+/// `text` with every band key blanked in place (checked first). Text without bands comes back
+/// borrowed.
+pub fn strip<'a>(file: &str, text: &'a str) -> Result<Cow<'a, str>, SpecError> {
+    let found = find(file, text)?;
+    if found.is_empty() {
+        return Ok(Cow::Borrowed(text));
+    }
+    let mut bytes = text.as_bytes().to_vec();
+    for f in &found {
+        for b in &mut bytes[f.span.clone()] {
+            if *b != b'\n' && *b != b'\r' {
+                *b = b' ';
+            }
+        }
+    }
+    // Only whole UTF-8 sequences inside the spans were replaced by ASCII spaces.
+    Ok(Cow::Owned(
+        String::from_utf8(bytes).expect("blanking whole key-value spans keeps UTF-8"),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FIXTURE: &str = r#"
+name = "fixture"
+[hull]
+mass_kg = 30100.0       # a comment stays
+mass_kg_band = { low = 29000.0, high = 31500, source = "[@fm-3-22.1] combat mass spread" }
+[steering]
+beta_poly = [-0.075, 0.241, 0.026]
+beta_poly_band = { low = 0.55, high = 1.0, applies = "scale", distribution = "triangular", source = "estimate: partial stick" }
+[[gear]]
+efficiency = 0.99
+efficiency_band = { low = 0.98, high = 0.995, name = "gear_eff", source = "estimate: one mesh" }
+"#;
+
+    #[test]
+    fn finds_every_band_with_its_key_and_nominal() {
+        let p = parameters("f.toml", FIXTURE).unwrap();
+        assert_eq!(p.len(), 3);
+        assert_eq!(p[0].key, "hull.mass_kg");
+        assert_eq!(p[0].nominal, 30100.0);
+        assert_eq!(p[0].high, 31500.0);
+        assert_eq!(p[0].distribution, Distribution::Uniform);
+        assert_eq!(p[1].key, "steering.beta_poly");
+        assert_eq!(p[1].applies, Applies::Scale);
+        assert_eq!(p[1].nominal, 1.0);
+        assert_eq!(p[1].distribution, Distribution::Triangular);
+        assert_eq!(p[2].key, "gear[0].efficiency");
+        assert_eq!(p[2].name, "gear_eff");
+        assert_eq!(p[2].file, "f.toml");
+    }
+
+    #[test]
+    fn strip_keeps_lines_and_every_other_key() {
+        let s = strip("f.toml", FIXTURE).unwrap();
+        assert_eq!(s.lines().count(), FIXTURE.lines().count());
+        assert!(!s.contains("_band"), "{s}");
+        assert!(s.contains("mass_kg = 30100.0       # a comment stays"));
+        let v: toml::Value = toml::from_str(&s).unwrap();
+        assert_eq!(v["hull"]["mass_kg"].as_float(), Some(30100.0));
+        assert_eq!(v["hull"].as_table().unwrap().len(), 1);
+        // no band: the text comes back as it was
+        assert!(matches!(
+            strip("g.toml", "a = 1\n").unwrap(),
+            Cow::Borrowed("a = 1\n")
+        ));
+    }
+
+    fn error(text: &str) -> String {
+        strip("bad.toml", text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn bad_bands_are_errors_naming_file_and_key() {
+        let e = error("[a]\nx = 1.0\nx_band = { low = 2.0, high = 0.5, source = \"s\" }\n");
+        assert!(
+            e.contains("bad.toml") && e.contains("a.x_band") && e.contains("above high"),
+            "{e}"
+        );
+        let e = error("[a]\nx = 3.0\nx_band = { low = 0.0, high = 2.0, source = \"s\" }\n");
+        assert!(
+            e.contains("a.x_band") && e.contains("outside the band"),
+            "{e}"
+        );
+        let e = error("[a]\nx_band = { low = 0.0, high = 2.0, source = \"s\" }\n");
+        assert!(
+            e.contains("a.x_band") && e.contains("must be a number"),
+            "{e}"
+        );
+        let e = error("[a]\nx = 1.0\nx_band = { low = 0.0, high = 2.0 }\n");
+        assert!(e.contains("needs `source`"), "{e}");
+        let e = error("[a]\nx = 1.0\nx_band = { low = 0, high = 2, source = \"s\", lo = 1 }\n");
+        assert!(e.contains("unknown field `lo`"), "{e}");
+        let e = error("[a]\nx = [1.0, 2.0]\nx_band = { low = 0, high = 2, source = \"s\" }\n");
+        assert!(e.contains("is an array"), "{e}");
+        let e = error(
+            "[a]\nx = 1.0\nx_band = { low = 0.0, high = 2, distribution = \"beta\", source = \"s\" }\n",
+        );
+        assert!(e.contains("distribution `beta`"), "{e}");
+        let e = error("[a]\nx = 1.0\n[a.x_band]\nlow = 0.0\n");
+        assert!(e.contains("a.x_band") && e.contains("inline table"), "{e}");
+    }
+}

@@ -1,0 +1,18 @@
+//! Ensembles: the model run over samples of the parameter bands ([`crate::bands`]), with
+//! percentiles, where the paper's figures fall, and which band drives the spread.
+//!
+//! | file | what it holds |
+//! |---|---|
+//! | `design.rs` | the Owen-scrambled Sobol design (deterministic per seed and sample index) |
+//! | `evaluate.rs` | one sample: band numbers into the files, the quasi-dynamic laps at every target |
+//! | `stats.rs` | percentiles, and the percentile of a published figure |
+//! | `sensitivity.rs` | first-order Sobol indices from the samples (given-data estimator) |
+//! | `summary.rs` | the rows (P5-P50-P95 per target and the paper's percentiles) and the sensitivity list |
+//! | `samples_file.rs` | the samples file a run or shard writes, and merging shards |
+
+pub mod design;
+pub mod evaluate;
+pub mod samples_file;
+pub mod sensitivity;
+pub mod stats;
+pub mod summary;
