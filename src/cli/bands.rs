@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::course_arg::CourseArgs;
 use super::{print_json, VehicleSource};
 use crate::bands::list::{list, FileText, Group, Listed};
-use crate::sim::driver_file::{PID_FOLLOWER_NAME, PID_FOLLOWER_TOML};
+use crate::sim::files::driver_file::{PID_FOLLOWER_NAME, PID_FOLLOWER_TOML};
 
 /// Options of `tracksim bands`.
 #[derive(Debug, Clone, Args)]
