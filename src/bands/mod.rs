@@ -4,7 +4,7 @@
 //! ```toml
 //! [hull]
 //! mass_kg = 30100.0
-//! mass_kg_band = { low = 29000.0, high = 31000.0, distribution = "uniform", source = "[@tag] ..." }
+//! mass_kg_band = { low = 29000.0, high = 31000.0, distribution = "uniform", source = "[@fm-3-22.1] ..." }
 //! ```
 //!
 //! A key `NAME_band` whose value is an inline table is the band of the key `NAME` in the same
@@ -15,7 +15,7 @@
 //! | `low`, `high` | the band's ends, in the value's units (or as factors / offsets, see `applies`) |
 //! | `distribution` | `uniform` (default), `triangular` (mode at the nominal), `normal` or `lognormal` (`low` and `high` are the 2.5 % and 97.5 % quantiles) |
 //! | `applies` | `value` (default: the band holds the value itself), `scale` (the whole value, a number or an array, is multiplied by a factor in `[low, high]`; nominal 1) or `shift` (an offset in the value's units is added; nominal 0) |
-//! | `source` | where the band comes from: a `[@tag]` citation or `estimate: reasoning` |
+//! | `source` | where the band comes from: a tag citation (`docs/sources.md`) or `estimate: reasoning` |
 //! | `name` | optional short name for reports (default: the dotted key) |
 //!
 //! Every spec loader strips the band keys before deserialising ([`syntax::strip`], called by

@@ -100,7 +100,12 @@ fn read_band(
     };
     let source = text("source")?
         .filter(|s| !s.trim().is_empty())
-        .ok_or_else(|| err("needs `source`: a [@tag] citation or `estimate: reasoning`".into()))?;
+        .ok_or_else(|| {
+            err(
+                "needs `source`: a tag citation from docs/sources.md or `estimate: reasoning`"
+                    .into(),
+            )
+        })?;
     let values = numbers(base).ok_or_else(|| {
         err(format!(
             "belongs to `{base_key}`, which must be a number{} in the same table",
