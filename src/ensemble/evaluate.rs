@@ -107,7 +107,7 @@ pub fn run_quasi(setup: &Setup, vehicle: &str, course: &str) -> Result<Vec<Targe
             c = c.reversed();
         }
     }
-    let surface = v.surface(&v.default_surface).map_err(|e| e.to_string())?;
+    let surface = v.surface(v.default_surface).map_err(|e| e.to_string())?;
     let model = QuasiModel::for_targets(&v, &surface, &c, &setup.targets_kph, 1)
         .map_err(|e| e.to_string())?;
     let table =
