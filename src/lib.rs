@@ -20,6 +20,8 @@
 //! | [`inputs`] | every input file kind with the parser the command line uses (what the fuzz targets drive) |
 //! | [`files`] | writing result files whole (under a partial name, renamed on success) |
 //! | [`parallel`] | deterministic parallel map over indices (scoped threads) |
+//! | [`bands`] | parameter bands in the vehicle, course and driver files: syntax, checks, stripping, sampling into a file |
+//! | [`ensemble`] | the model over samples of the bands: design, percentiles, sensitivity, shards |
 //! | [`validate`] | spec validation helpers and the error that names file, key and allowed range |
 //! | [`units`] | unit conversions and physical constants |
 //!
@@ -28,12 +30,14 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod bands;
 pub mod bracket;
 pub mod calib;
 #[cfg(feature = "rerun")]
 pub mod cli;
 pub mod course;
 pub mod drive;
+pub mod ensemble;
 pub mod files;
 pub mod inputs;
 pub mod parallel;
