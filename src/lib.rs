@@ -17,6 +17,7 @@
 //! | [`record`] | recorders: the Rerun writer thread, CSV, null; the signal list |
 //! | [`plot`] | PNG line charts for `performance --plots` and `compare --plots` |
 //! | [`cli`] | clap commands, table and JSON output |
+//! | [`jobs`] | what each command computes, as functions the CLI and the Python package share |
 //! | [`files`] | writing result files whole (beside, then renamed) |
 //! | [`parallel`] | deterministic parallel map over indices (scoped threads) |
 //! | [`validate`] | spec validation helpers and the error that names file, key and allowed range |
@@ -31,6 +32,7 @@ pub mod calib;
 pub mod cli;
 pub mod course;
 pub mod files;
+pub mod jobs;
 pub mod parallel;
 pub mod plot;
 pub mod quasi;

@@ -29,26 +29,11 @@ pub struct CourseArgs {
 impl CourseArgs {
     /// Loads the course and turns it the asked way round.
     pub fn load(&self) -> anyhow::Result<Course> {
-        let mut course = if Course::builtin_names().contains(&self.course.as_str()) {
-            Course::builtin(&self.course)?
-        } else {
-            Course::load(&self.course)?
-        };
-        if let Some(d) = self.direction {
-            let want = match d {
-                DirectionChoice::Cw => Direction::Cw,
-                DirectionChoice::Ccw => Direction::Ccw,
-            };
-            match course.direction() {
-                Direction::Neither => anyhow::bail!(
-                    "--direction needs a closed loop with net turning; `{}` has none",
-                    self.course
-                ),
-                have if have != want => course = course.reversed(),
-                _ => {}
-            }
-        }
-        Ok(course)
+        let direction = self.direction.map(|d| match d {
+            DirectionChoice::Cw => Direction::Cw,
+            DirectionChoice::Ccw => Direction::Ccw,
+        });
+        crate::jobs::inputs::load_course(&self.course, direction)
     }
 }
 
@@ -62,16 +47,12 @@ pub fn parse_speeds(s: &str) -> Result<Speeds, String> {
         .split(',')
         .map(|x| {
             let t = x.trim();
-            match t.parse::<f64>() {
-                Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-                _ => Err(format!("`{t}` is not a positive speed in km/h")),
-            }
+            t.parse::<f64>()
+                .map_err(|_| format!("`{t}` is not a positive speed in km/h"))
         })
         .collect();
     let v = v?;
-    if v.is_empty() {
-        return Err("give at least one speed".into());
-    }
+    crate::jobs::inputs::check_speeds(&v)?;
     Ok(Speeds(v))
 }
 

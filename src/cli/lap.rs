@@ -7,8 +7,9 @@ use clap::Args;
 use super::course_arg::CourseArgs;
 use super::record_run::{course_geometry, RecordTarget, RunRecorder};
 use super::{print_json, VehicleSource};
-use crate::sim::files::driver_file::DriverFile;
-use crate::sim::lap::{run_lap, LapOptions, LapReport};
+pub use crate::jobs::inputs::load_driver;
+use crate::jobs::lap::{lap_options, run_name, run_recorded};
+use crate::sim::lap::LapReport;
 use crate::vehicle::model::Vehicle;
 
 /// Options of `tracksim lap`.
@@ -49,33 +50,16 @@ pub struct LapArgs {
     pub json: bool,
 }
 
-/// The embedded driver file or the named one, validated.
-pub fn load_driver(path: Option<&std::path::Path>) -> anyhow::Result<DriverFile> {
-    Ok(match path {
-        None => DriverFile::embedded().clone(),
-        Some(p) => DriverFile::load(p)?,
-    })
-}
-
 /// Runs the command.
 pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
     let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
     let course = args.course.load()?;
-    if args.laps == 0 {
-        anyhow::bail!("--laps must be at least 1");
-    }
-    if !(args.speed_kph.is_finite() && args.speed_kph > 0.0) {
-        anyhow::bail!(
-            "--speed-kph must be a positive speed, found {}",
-            args.speed_kph
-        );
-    }
-    let opts = LapOptions {
-        laps: args.laps,
-        driver: std::sync::Arc::new(load_driver(args.driver.as_deref())?),
-        realtime: args.realtime,
-        ..LapOptions::default()
-    };
+    let opts = lap_options(
+        args.laps,
+        args.speed_kph,
+        load_driver(args.driver.as_deref())?,
+        args.realtime,
+    )?;
     let geometry = course_geometry(&course);
     let target = RecordTarget {
         rrd: args.rrd.clone(),
@@ -83,19 +67,9 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
         csv: args.csv.clone(),
         rate_hz: args.record_hz,
     };
-    let name = format!("{} lap {} km/h", course.name(), args.speed_kph);
-    let mut rec = RunRecorder::open(&target, &v, &name, &geometry, course.is_closed(), opts.dt_s)?;
-    let wall = std::time::Instant::now();
-    let result = run_lap(&v, &course, args.speed_kph, &opts, &mut |sim, s, d| {
-        rec.step_on(sim, s, d, &course)
-    });
-    let wall_s = wall.elapsed().as_secs_f64();
-    if let Err(e) = &result {
-        rec.event(f64::NAN, crate::record::EventLevel::Error, &e.to_string());
-    }
-    let written = rec.finish()?;
-    let mut rep = result?;
-    rep.wall_time_s = wall_s;
+    let name = run_name(&course, args.speed_kph);
+    let rec = RunRecorder::open(&target, &v, &name, &geometry, course.is_closed(), opts.dt_s)?;
+    let (rep, written) = run_recorded(&v, &course, args.speed_kph, &opts, rec)?;
     if args.json {
         return print_json(&rep);
     }

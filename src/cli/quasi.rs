@@ -5,7 +5,7 @@ use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
 
 use super::course_arg::{parse_speeds, CourseArgs, Speeds, TABLE1_SPEEDS};
 use super::{print_json, VehicleSource};
-use crate::quasi::{quasi_table, QuasiModel, QuasiTable, Start};
+use crate::quasi::{QuasiTable, Start};
 use crate::vehicle::model::Vehicle;
 
 /// How the quasi lap starts.
@@ -51,17 +51,6 @@ pub struct QuasiArgs {
     pub json: bool,
 }
 
-/// What `tracksim quasi --json` prints: Table 1's rows plus the table build figures.
-#[derive(Debug, serde::Serialize)]
-struct QuasiReport<'a> {
-    #[serde(flatten)]
-    table: &'a QuasiTable,
-    tables: crate::quasi::tables::TableStats,
-    /// The lateral cap in turns, g (`null`: none, the paper's method).
-    turn_limit_g: Option<f64>,
-    wall_time_s: f64,
-}
-
 fn parse_turn_limit(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
         Ok(g) if g > 0.0 && g.is_finite() => Ok(g),
@@ -71,27 +60,21 @@ fn parse_turn_limit(s: &str) -> Result<f64, String> {
 
 /// Runs the command.
 pub fn run(vehicle: &VehicleSource, args: &QuasiArgs) -> anyhow::Result<()> {
-    let wall = std::time::Instant::now();
     let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
     let course = args.course.load()?;
-    let speeds: Vec<f64> = args.speeds.0.clone();
-    let surface = v.surface(v.default_surface)?;
     let threads = crate::parallel::threads_or_default(args.threads);
-    let mut model = QuasiModel::for_targets(&v, &surface, &course, &speeds, threads)?;
-    if let Some(g) = args.turn_limit_g {
-        model.turn_lateral_limit_mps2 = g * crate::units::G;
-    }
-    let table = quasi_table(&model, &course, &speeds, args.start.into())?;
-    let rep = QuasiReport {
-        table: &table,
-        tables: *model.tables.stats(),
-        turn_limit_g: args.turn_limit_g,
-        wall_time_s: wall.elapsed().as_secs_f64(),
-    };
+    let rep = crate::jobs::quasi::run(
+        &v,
+        &course,
+        &args.speeds.0,
+        args.start.into(),
+        args.turn_limit_g,
+        threads,
+    )?;
     if args.json {
         return print_json(&rep);
     }
-    print_table(&table, args.turn_limit_g);
+    print_table(&rep.table, args.turn_limit_g);
     println!(
         "{} steady points ({} infeasible) in {:.2} s; whole run {:.2} s",
         rep.tables.entries, rep.tables.infeasible, rep.tables.build_s, rep.wall_time_s

@@ -6,12 +6,15 @@
 //! `finish`. Implementations:
 //!
 //! - [`NullRecorder`]: nothing, at no cost;
+//! - [`ColumnRecorder`]: every sample in memory, one column per signal (for in-process analysis);
+//! - [`TeeRecorder`]: several of these at once;
 //! - [`CsvRecorder`]: one CSV row per sample, deterministic, version-independent;
 //! - [`RerunRecorder`]: a Rerun 0.36 `.rrd` file ([`RerunRecorder::to_file`]) or a live viewer
 //!   ([`RerunRecorder::connect`]), columnar from a writer thread, with a blueprint.
 //!
 //! [`synthetic`] holds a fake run (a circle with sinusoidal signals) for tests and demos.
 
+mod columns;
 mod csv;
 mod decimate;
 mod error;
@@ -19,7 +22,9 @@ mod recorder;
 pub mod rerun;
 mod signals;
 pub mod synthetic;
+mod tee;
 
+pub use self::columns::{ColumnRecorder, Columns, ColumnsHandle, RecordedEvent};
 pub use self::csv::CsvRecorder;
 pub use self::decimate::{Decimator, DEFAULT_RECORD_RATE_HZ};
 pub use self::error::RecordError;
@@ -33,3 +38,4 @@ pub use self::rerun::{
 pub use self::signals::{
     Signal, SignalSet, LOOKAHEAD_X_ENTITY, LOOKAHEAD_Y_ENTITY, RESERVED_ROOTS,
 };
+pub use self::tee::TeeRecorder;

@@ -1,0 +1,262 @@
+"""tracksim: fuel use of a tracked vehicle on a test course, steering included.
+
+The default vehicle is the M2A2 Bradley with its HMPT500-3 hydromechanical steering
+transmission, the default course the Munson fuel-economy loop. The functions here run the same
+Rust code as the ``tracksim`` command and return what its ``--json`` prints, as Python objects;
+the GIL is released while Rust runs, so threads can run laps side by side.
+
+Units: speeds in km/h, fuel in L and L/100 km, distances in m, times in s, as in the command's
+JSON. Each column of :attr:`Lap.signals` carries its unit in its field metadata (``unit``).
+
+>>> import tracksim
+>>> lap = tracksim.lap(tracksim.load_vehicle(), tracksim.load_course(), 30)
+>>> lap.summary["fuel_l_per_100km"]          # doctest: +SKIP
+>>> lap.signals.column("engine/speed")       # rpm  # doctest: +SKIP
+
+Errors: bad input raises :class:`InputError`, a run that ends early (a stall, a blow-up)
+:class:`SimulationError`; both derive from :class:`Error` and carry the message the command
+prints.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Union
+
+from . import _tracksim
+from ._tracksim import (
+    Course,
+    Driver,
+    Error,
+    InputError,
+    SignalColumns,
+    SimulationError,
+    Vehicle,
+    __version__,
+)
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pyarrow
+
+__all__ = [
+    "Course",
+    "Driver",
+    "Error",
+    "InputError",
+    "Lap",
+    "SimulationError",
+    "TABLE1_SPEEDS_KPH",
+    "Vehicle",
+    "__version__",
+    "compare",
+    "lap",
+    "load_course",
+    "load_driver",
+    "load_vehicle",
+    "quasi",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+#: The source paper's Table 1 target speeds, km/h (the commands' default ``--speeds``).
+TABLE1_SPEEDS_KPH = (15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0)
+
+#: Default recording rate of :attr:`Lap.signals`, Hz (the command's ``--record-hz``).
+DEFAULT_RECORD_HZ = 50.0
+
+
+def load_vehicle(path: Optional[PathLike] = None) -> Vehicle:
+    """Load a vehicle file (TOML); with no path, the embedded M2A2 Bradley.
+
+    Raises :class:`InputError` naming the file, key or line when the file cannot be read or a
+    value is missing or outside its allowed range.
+    """
+    return _tracksim.load_vehicle(None if path is None else os.fspath(path))
+
+
+def load_course(name_or_path: PathLike = "munson") -> Course:
+    """Load a course: a built-in name (``munson``, ``straight-2km``, ``circle-50m``,
+    ``figure-eight``, ``grade-ramp``, ``double-lane-change``) or a CSV / GPX / segment-TOML
+    file. The centreline is resampled at 1 m; :attr:`Course.length_m` is in m.
+    """
+    return _tracksim.load_course(os.fspath(name_or_path))
+
+
+def load_driver(path: Optional[PathLike] = None) -> Driver:
+    """Load a driver file (TOML): the path follower's lateral and speed-planning parameters and
+    its speed-loop gain schedule; with no path, the embedded ``drivers/pid-follower.toml``."""
+    return _tracksim.load_driver(None if path is None else os.fspath(path))
+
+
+def _fspath(p: Optional[PathLike]) -> Optional[str]:
+    return None if p is None else os.fspath(p)
+
+
+class Lap:
+    """One dynamic lap: its summary and every recorded signal.
+
+    ``summary`` holds the fields of ``tracksim lap --json``: ``course``, ``target_kph`` (km/h),
+    ``completed``, ``distance_m`` (m), ``lap_time_s`` (s, per lap), ``avg_speed_kph`` (km/h),
+    ``fuel_l`` (L), ``fuel_l_per_100km`` (L/100 km), ``cross_track_rms_m`` and
+    ``cross_track_max_m`` (m), ``pedal_crossings``, ``sim_time_s`` (s, run-in included),
+    ``wall_time_s`` (s, the simulation alone), ``audit`` (the energy audit, J) and
+    ``speed_loop`` (the speed loop's gains and their source).
+    """
+
+    __slots__ = ("summary", "_columns", "_table")
+
+    def __init__(self, summary: Dict[str, Any], columns: SignalColumns) -> None:
+        self.summary: Dict[str, Any] = summary
+        self._columns = columns
+        self._table: Optional["pyarrow.Table"] = None
+
+    @property
+    def signals(self) -> "pyarrow.Table":
+        """Every recorded signal at the recording rate as a :class:`pyarrow.Table`.
+
+        One ``float64`` column per signal: ``time`` (s), ``distance`` (m, course distance
+        driven), ``elevation`` (m, ground under the hull), then each signal of the recording
+        under its entity path (``engine/speed``, ``fuel/rate``, ``tracks/left/force``, ...).
+        Each field's metadata holds ``unit`` (``rpm``, ``km/h``, ``L/h``, ``kN``; ``1`` for a
+        ratio) and ``label``. The columns wrap the simulator's memory without a copy, so
+        ``.to_pandas()`` and ``polars.from_arrow`` copy only where they must.
+        """
+        if self._table is None:
+            self._table = _signals_table(self._columns, self.summary)
+        return self._table
+
+    @property
+    def events(self) -> List[Dict[str, Any]]:
+        """The run's events in order: ``{"time_s", "level", "text"}`` (range shifts, adhesion
+        warnings); ``time_s`` (s) is NaN for an event of the run as a whole."""
+        return [
+            {"time_s": t, "level": level, "text": text}
+            for (t, level, text) in self._columns.events
+        ]
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (
+            f"tracksim.Lap({s['course']!r} at {s['target_kph']} km/h: "
+            f"{s['fuel_l_per_100km']:.1f} L/100 km, {self._columns.rows} rows)"
+        )
+
+
+def _signals_table(columns: SignalColumns, summary: Dict[str, Any]) -> "pyarrow.Table":
+    import pyarrow as pa
+
+    rows = columns.rows
+    arrays = []
+    fields = []
+    for i, (name, label, unit) in enumerate(
+        zip(columns.names, columns.labels, columns.units)
+    ):
+        address, nbytes = columns.buffer(i)
+        buf = pa.foreign_buffer(address, nbytes, base=columns)
+        arrays.append(pa.Array.from_buffers(pa.float64(), rows, [None, buf]))
+        fields.append(
+            pa.field(name, pa.float64(), metadata={"unit": unit, "label": label})
+        )
+    meta = {
+        "course": str(summary.get("course", "")),
+        "target_kph": json.dumps(summary.get("target_kph")),
+    }
+    return pa.Table.from_arrays(arrays, schema=pa.schema(fields, metadata=meta))
+
+
+def lap(
+    vehicle: Vehicle,
+    course: Course,
+    speed_kph: float,
+    *,
+    laps: int = 1,
+    direction: Optional[str] = None,
+    driver: Optional[Driver] = None,
+    rrd: Optional[PathLike] = None,
+    record_hz: float = DEFAULT_RECORD_HZ,
+) -> Lap:
+    """Drive ``course`` at ``speed_kph`` (km/h) with the PID path follower, as ``tracksim lap``.
+
+    ``laps`` measured laps follow a 300 m run-in on a loop; ``direction`` (``"cw"`` or
+    ``"ccw"``) turns a loop round; ``driver`` defaults to the embedded driver file; ``rrd``
+    also writes the Rerun recording to that file; ``record_hz`` (Hz) is the signals' rate.
+    """
+    summary, columns = _tracksim.lap(
+        vehicle,
+        course,
+        float(speed_kph),
+        laps=laps,
+        direction=direction,
+        driver=driver,
+        rrd=_fspath(rrd),
+        record_hz=float(record_hz),
+    )
+    return Lap(json.loads(summary), columns)
+
+
+def quasi(
+    vehicle: Optional[Vehicle] = None,
+    course: Optional[Course] = None,
+    speeds_kph: Sequence[float] = TABLE1_SPEEDS_KPH,
+    *,
+    direction: Optional[str] = None,
+    start: str = "standing",
+    turn_limit_g: Optional[float] = None,
+    threads: Optional[int] = None,
+) -> Dict[str, Any]:
+    """The source paper's quasi-dynamic method at each target speed (km/h), as
+    ``tracksim quasi --json``: ``course``, ``start``, ``rows`` (per target: ``no_steer`` and
+    ``steer`` with ``avg_speed_kph`` in km/h and ``fuel_l_per_100km`` in L/100 km, the steering
+    delta ``steer_delta_pct`` in %, the paper's row), ``tables`` (steady points built, seconds),
+    ``turn_limit_g`` (g) and ``wall_time_s`` (s).
+
+    ``start`` is ``"standing"`` (from rest, Table 1's) or ``"flying"``; ``turn_limit_g`` caps
+    the lateral acceleration in turns (g); ``threads`` defaults to all cores. The vehicle and
+    course default to the embedded Bradley and Munson.
+    """
+    report = _tracksim.quasi(
+        vehicle if vehicle is not None else load_vehicle(),
+        course if course is not None else load_course(),
+        [float(s) for s in speeds_kph],
+        direction=direction,
+        start=start,
+        turn_limit_g=turn_limit_g,
+        threads=threads,
+    )
+    return json.loads(report)
+
+
+def compare(
+    vehicle: Optional[Vehicle] = None,
+    course: Optional[Course] = None,
+    speeds_kph: Sequence[float] = TABLE1_SPEEDS_KPH,
+    *,
+    direction: Optional[str] = None,
+    driver: Optional[Driver] = None,
+    rrd: Optional[PathLike] = None,
+    plots: Optional[PathLike] = None,
+    threads: Optional[int] = None,
+    record_hz: float = DEFAULT_RECORD_HZ,
+) -> Dict[str, Any]:
+    """Dynamic laps (standing start) and the quasi method at each target speed (km/h) beside
+    the paper's Table 1, as ``tracksim compare --json``: ``course``, ``start``, ``rows`` (per
+    target: ``quasi_no_steer``, ``quasi_steer``, ``dynamic`` with speeds in km/h, fuel in L and
+    L/100 km, cross-track error in m and the fuel ``breakdown`` in L; the differences in %),
+    ``timing`` (s) and ``written`` (files).
+
+    ``rrd`` writes every lap to that Rerun file; ``plots`` writes the PNG plots into that
+    folder; ``threads`` defaults to all cores.
+    """
+    report = _tracksim.compare(
+        vehicle if vehicle is not None else load_vehicle(),
+        course if course is not None else load_course(),
+        [float(s) for s in speeds_kph],
+        direction=direction,
+        driver=driver,
+        rrd=_fspath(rrd),
+        plots=_fspath(plots),
+        threads=threads,
+        record_hz=float(record_hz),
+    )
+    return json.loads(report)

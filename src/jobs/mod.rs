@@ -1,0 +1,15 @@
+//! What the commands compute, as library functions: each takes loaded inputs and returns the
+//! report the command's `--json` prints. The command line and the Python package both call
+//! these, so the two give the same numbers for the same inputs.
+//!
+//! | file | what it holds |
+//! |---|---|
+//! | `inputs.rs` | loading courses and driver files by name or path |
+//! | `lap.rs` | `tracksim lap`: one recorded dynamic run round the course |
+//! | `quasi.rs` | `tracksim quasi`: the quasi-dynamic method in Table 1's layout |
+//! | `compare.rs` | `tracksim compare`: dynamic laps beside the quasi method and the paper |
+
+pub mod compare;
+pub mod inputs;
+pub mod lap;
+pub mod quasi;
