@@ -44,12 +44,15 @@ impl Vehicle {
         format!("tracksim.Vehicle({:?})", self.source.name)
     }
 
-    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(Py<PyAny>, (String, String))> {
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<Reduced<(String, String)>> {
         let f = native(slf.py(), "vehicle_from_text")?;
         let me = slf.get();
         Ok((f, (me.source.name.clone(), me.source.text.clone())))
     }
 }
+
+/// What `__reduce__` returns: the function that rebuilds the object and its arguments.
+type Reduced<A> = (Py<PyAny>, A);
 
 /// A function of this native module, looked up by name (what pickling refers to).
 fn native(py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
@@ -154,7 +157,7 @@ impl Course {
         )
     }
 
-    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(Py<PyAny>, (String, Option<&'static str>))> {
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<Reduced<(String, Option<&'static str>)>> {
         let f = native(slf.py(), "load_course_turned")?;
         let me = slf.get();
         let d = me.direction.map(|d| match d {
@@ -212,7 +215,7 @@ impl Driver {
         }
     }
 
-    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(Py<PyAny>, (Option<PathBuf>,))> {
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<Reduced<(Option<PathBuf>,)>> {
         let f = native(slf.py(), "load_driver")?;
         Ok((f, (slf.get().path.clone(),)))
     }
