@@ -18,6 +18,7 @@
 //! | [`plot`] | PNG line charts for `performance --plots` and `compare --plots` |
 //! | [`cli`] | clap commands, table and JSON output |
 //! | [`inputs`] | every input file kind with the parser the command line uses (what the fuzz targets drive) |
+//! | [`jobs`] | what each command computes, as functions the CLI and the Python package share |
 //! | [`files`] | writing result files whole (under a partial name, renamed on success) |
 //! | [`parallel`] | deterministic parallel map over indices (scoped threads) |
 //! | [`bands`] | parameter bands in the vehicle, course and driver files: syntax, checks, stripping, sampling into a file |
@@ -40,6 +41,7 @@ pub mod drive;
 pub mod ensemble;
 pub mod files;
 pub mod inputs;
+pub mod jobs;
 pub mod parallel;
 pub mod plot;
 pub mod quasi;

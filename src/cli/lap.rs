@@ -7,11 +7,10 @@ use clap::Args;
 use super::course_arg::CourseArgs;
 use super::record_run::{course_geometry, RecordTarget, RunRecorder};
 use super::{print_json, VehicleSource};
-use crate::sim::files::driver_file::DriverFile;
-use crate::sim::lap::{run_lap, LapOptions, LapReport};
-use crate::sim::replay_lap::run_replay_lap;
+pub use crate::jobs::inputs::load_driver;
+use crate::jobs::lap::{lap_options, load_replay, run_name, run_recorded};
+use crate::sim::lap::LapReport;
 use crate::vehicle::model::Vehicle;
-use drivers::ReplayTable;
 
 /// Options of `tracksim lap`.
 #[derive(Debug, Clone, Args)]
@@ -56,43 +55,16 @@ pub struct LapArgs {
     pub json: bool,
 }
 
-/// The embedded driver file or the named one, validated.
-pub fn load_driver(path: Option<&std::path::Path>) -> anyhow::Result<DriverFile> {
-    Ok(match path {
-        None => DriverFile::embedded().clone(),
-        Some(p) => DriverFile::load(p)?,
-    })
-}
-
-/// Reads and checks a replay file.
-fn load_replay(p: &std::path::Path) -> anyhow::Result<std::sync::Arc<ReplayTable>> {
-    let text = std::fs::read_to_string(p)
-        .map_err(|e| anyhow::anyhow!("{}: cannot read the replay file: {e}", p.display()))?;
-    Ok(std::sync::Arc::new(ReplayTable::parse(
-        &text,
-        &p.display().to_string(),
-    )?))
-}
-
 /// Runs the command.
 pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
     let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
     let course = args.course.load()?;
-    if args.laps == 0 {
-        anyhow::bail!("--laps must be at least 1");
-    }
-    if !(args.speed_kph.is_finite() && args.speed_kph > 0.0) {
-        anyhow::bail!(
-            "--speed-kph must be a positive speed, found {}",
-            args.speed_kph
-        );
-    }
-    let opts = LapOptions {
-        laps: args.laps,
-        driver: std::sync::Arc::new(load_driver(args.driver.as_deref())?),
-        realtime: args.realtime,
-        ..LapOptions::default()
-    };
+    let opts = lap_options(
+        args.laps,
+        args.speed_kph,
+        load_driver(args.driver.as_deref())?,
+        args.realtime,
+    )?;
     let replay = args.replay.as_deref().map(load_replay).transpose()?;
     let geometry = course_geometry(&course);
     let target = RecordTarget {
@@ -101,23 +73,9 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
         csv: args.csv.clone(),
         rate_hz: args.record_hz,
     };
-    let name = match &args.replay {
-        Some(p) => format!("{} lap replaying {}", course.name(), p.display()),
-        None => format!("{} lap {} km/h", course.name(), args.speed_kph),
-    };
-    let mut rec = RunRecorder::open(&target, &v, &name, &geometry, course.is_closed(), opts.dt_s)?;
-    let wall = std::time::Instant::now();
-    let mut hook =
-        |sim: &crate::sim::run::Simulation<'_>,
-         s: &crate::sim::plant::StepSignals,
-         d: &drivers::DriverTelemetry| rec.step_on(sim, s, d, &course);
-    let result = match &replay {
-        Some(table) => run_replay_lap(&v, &course, table.clone(), args.laps, &opts, &mut hook),
-        None => run_lap(&v, &course, args.speed_kph, &opts, &mut hook),
-    };
-    let wall_s = wall.elapsed().as_secs_f64();
-    let (mut rep, written) = rec.finish_run(result.map_err(anyhow::Error::from))?;
-    rep.wall_time_s = wall_s;
+    let name = run_name(&course, args.speed_kph, args.replay.as_deref());
+    let rec = RunRecorder::open(&target, &v, &name, &geometry, course.is_closed(), opts.dt_s)?;
+    let (rep, written) = run_recorded(&v, &course, args.speed_kph, replay, &opts, rec)?;
     if args.json {
         return print_json(&rep);
     }
