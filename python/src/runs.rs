@@ -58,7 +58,8 @@ pub fn lap(
                 course.is_closed(),
                 opts.dt_s,
             )?;
-            let (report, _written) = jobs::lap::run_recorded(&v, &course, speed_kph, None, &opts, rec)?;
+            let (report, _written) =
+                jobs::lap::run_recorded(&v, &course, speed_kph, None, &opts, rec)?;
             let columns = handle
                 .lock()
                 .unwrap_or_else(|p| p.into_inner())

@@ -48,7 +48,10 @@ pub fn run_name(course: &Course, speed_kph: f64, replay: Option<&std::path::Path
 pub fn load_replay(p: &std::path::Path) -> anyhow::Result<Arc<ReplayTable>> {
     let text = std::fs::read_to_string(p)
         .map_err(|e| anyhow::anyhow!("{}: cannot read the replay file: {e}", p.display()))?;
-    Ok(Arc::new(ReplayTable::parse(&text, &p.display().to_string())?))
+    Ok(Arc::new(ReplayTable::parse(
+        &text,
+        &p.display().to_string(),
+    )?))
 }
 
 /// Drives `course` at `speed_kph` with the path follower, or replays `replay`'s inputs when one
@@ -65,9 +68,8 @@ pub fn run_recorded(
     mut rec: RunRecorder,
 ) -> anyhow::Result<(LapReport, String)> {
     let wall = std::time::Instant::now();
-    let mut hook = |sim: &Simulation<'_>, s: &StepSignals, d: &DriverTelemetry| {
-        rec.step_on(sim, s, d, course)
-    };
+    let mut hook =
+        |sim: &Simulation<'_>, s: &StepSignals, d: &DriverTelemetry| rec.step_on(sim, s, d, course);
     let result = match replay {
         Some(table) => run_replay_lap(vehicle, course, table, opts.laps, opts, &mut hook),
         None => run_lap(vehicle, course, speed_kph, opts, &mut hook),
