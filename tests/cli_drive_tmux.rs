@@ -145,7 +145,15 @@ fn rerun_cli() -> Result<PathBuf, String> {
     let venv = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rerun-sdk-0.36.3");
     let bin = venv.join("bin/rerun");
     if bin.exists() {
-        return Ok(bin);
+        // A venv moved with its target folder keeps the old interpreter path: rebuild it then.
+        let runs = Command::new(&bin)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success());
+        if runs {
+            return Ok(bin);
+        }
+        let _ = std::fs::remove_dir_all(&venv);
     }
     let out = Command::new("python3")
         .args(["-m", "venv"])
