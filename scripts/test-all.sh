@@ -36,7 +36,9 @@ rm -rf "$wheels"
 pip_install --force-reinstall --no-deps "$wheels"/tracksim-*.whl
 
 status=0
-(cd python && TRACKSIM_BIN="$target/debug/tracksim" "$venv/bin/python" -m pytest -q -p no:cacheprovider tests) || status=$?
+# From python/tests, so the source folder python/tracksim (no compiled module) does not shadow
+# the installed package.
+(cd python/tests && TRACKSIM_BIN="$target/debug/tracksim" "$venv/bin/python" -m pytest -q -p no:cacheprovider .) || status=$?
 echo "Python package tests took $(( $(date +%s) - start )) s"
 if [ "$status" -eq 5 ]; then
     echo "test-all: pytest collected no tests in python/tests" >&2

@@ -4,6 +4,7 @@ use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::PyErr;
 use tracksim::quasi::QuasiError;
+use tracksim::sim::lap::LapError;
 use tracksim::sim::maneuver::ManeuverError;
 use tracksim::sim::run::SimError;
 
@@ -34,6 +35,10 @@ pub fn to_py(e: anyhow::Error) -> PyErr {
     let text = format!("{e:#}");
     let ended_early = e.chain().any(|c| {
         c.downcast_ref::<SimError>().is_some()
+            || matches!(
+                c.downcast_ref::<LapError>(),
+                Some(LapError::Sim(_) | LapError::NoStart { .. })
+            )
             || matches!(
                 c.downcast_ref::<ManeuverError>(),
                 Some(ManeuverError::Sim(_))
