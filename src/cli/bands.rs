@@ -1,15 +1,13 @@
-//! `tracksim bands`: every parameter band of the vehicle, course and driver files.
+//! `tracksim bands`: every parameter band of the vehicle, course and driver files, as a table
+//! or `--json` (the listing is `jobs::bands`).
 
 use std::path::PathBuf;
 
 use clap::Args;
 use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
-use serde::Serialize;
 
 use super::course_arg::CourseArgs;
 use super::{print_json, VehicleSource};
-use crate::bands::list::{list, FileText, Group, Listed};
-use crate::sim::files::driver_file::{PID_FOLLOWER_NAME, PID_FOLLOWER_TOML};
 
 /// Options of `tracksim bands`.
 #[derive(Debug, Clone, Args)]
@@ -25,54 +23,13 @@ pub struct BandsArgs {
     pub json: bool,
 }
 
-/// What `tracksim bands --json` prints.
-#[derive(Debug, Serialize)]
-pub struct BandsReport {
-    /// Every band, vehicle file first, then course, then driver.
-    pub parameters: Vec<Listed>,
-}
-
-/// The vehicle, course and driver files of a run, as text.
-pub fn input_files(
-    vehicle: &VehicleSource,
-    course: &CourseArgs,
-    driver: Option<&std::path::Path>,
-) -> anyhow::Result<Vec<FileText>> {
-    let mut files = vec![FileText {
-        group: Group::Vehicle,
-        name: vehicle.name.clone(),
-        text: vehicle.text.clone(),
-    }];
-    if let Some((name, text)) = course.toml_text()? {
-        files.push(FileText {
-            group: Group::Course,
-            name,
-            text,
-        });
-    }
-    let (name, text) = match driver {
-        None => (PID_FOLLOWER_NAME.to_string(), PID_FOLLOWER_TOML.to_string()),
-        Some(p) => (
-            p.display().to_string(),
-            std::fs::read_to_string(p)
-                .map_err(|e| anyhow::anyhow!("{}: cannot read driver file: {e}", p.display()))?,
-        ),
-    };
-    files.push(FileText {
-        group: Group::Driver,
-        name,
-        text,
-    });
-    Ok(files)
-}
-
 /// Runs the command.
 pub fn run(vehicle: &VehicleSource, args: &BandsArgs) -> anyhow::Result<()> {
-    let files = input_files(vehicle, &args.course, args.driver.as_deref())?;
-    let parameters = list(&files)?;
+    let rep = crate::jobs::bands::run(vehicle, &args.course.course, args.driver.as_deref())?;
     if args.json {
-        return print_json(&BandsReport { parameters });
+        return print_json(&rep);
     }
+    let parameters = rep.parameters;
     let mut table = Table::new();
     table.load_preset(UTF8_FULL_CONDENSED);
     table.set_header(vec![

@@ -37,29 +37,6 @@ impl CourseArgs {
     }
 }
 
-impl CourseArgs {
-    /// The course's segment-TOML name and text (a built-in or a `.toml` file), `None` for a CSV
-    /// or GPX track (which carries no bands).
-    pub fn toml_text(&self) -> anyhow::Result<Option<(String, String)>> {
-        if let Some((_, file, text)) = crate::course::builtin::BUILTIN
-            .iter()
-            .find(|b| b.0 == self.course)
-        {
-            return Ok(Some((format!("<embedded {file}>"), text.to_string())));
-        }
-        let path = std::path::Path::new(&self.course);
-        let is_toml = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-        if !is_toml {
-            return Ok(None);
-        }
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| anyhow::anyhow!("{}: cannot read course file: {e}", path.display()))?;
-        Ok(Some((path.display().to_string(), text)))
-    }
-}
-
 /// A list of target speeds, km/h.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Speeds(pub Vec<f64>);

@@ -1,23 +1,18 @@
-//! `tracksim ensemble`: Table 1 as bands. The quasi-dynamic method over a scrambled Sobol
-//! sample of the vehicle and course bands, with P5-P50-P95 per target, the paper's percentiles
-//! and first-order sensitivity indices; `ensemble merge` joins shards.
+//! `tracksim ensemble` and `ensemble merge`: the options, the table and the `--json` output of
+//! an ensemble run, a shard or a merge (the computation is `jobs::ensemble`).
 
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand, ValueEnum};
 use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
-use serde::Serialize;
 
-use super::bands::input_files;
 use super::course_arg::{parse_speeds, CourseArgs, DirectionChoice, Speeds, TABLE1_SPEEDS};
 use super::{print_json, VehicleSource};
-use crate::bands::list::{Group, Listed};
 use crate::course::Direction;
-use crate::ensemble::evaluate::{sample, SampleResult, Setup};
-use crate::ensemble::samples_file::{self, digest, Header, SamplesFile, Shard, FORMAT};
-use crate::ensemble::sensitivity::SENSITIVITY_METHOD;
-use crate::ensemble::summary::{ranking, summarise, BandRow, SensitivityEntry};
-use crate::ensemble::{design, stats::Band3};
+use crate::ensemble::samples_file::{SamplesFile, Shard};
+use crate::ensemble::stats::Band3;
+use crate::ensemble::summary::ranking;
+use crate::jobs::ensemble::{self as job, EnsembleOptions, EnsembleReport, Method, Timing};
 
 /// Which model the ensemble runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -30,12 +25,12 @@ pub enum MethodChoice {
     Both,
 }
 
-impl MethodChoice {
-    fn name(self) -> &'static str {
-        match self {
-            Self::Quasi => "quasi",
-            Self::Dynamic => "dynamic",
-            Self::Both => "both",
+impl From<MethodChoice> for Method {
+    fn from(m: MethodChoice) -> Self {
+        match m {
+            MethodChoice::Quasi => Method::Quasi,
+            MethodChoice::Dynamic => Method::Dynamic,
+            MethodChoice::Both => Method::Both,
         }
     }
 }
@@ -121,99 +116,11 @@ pub struct RunArgs {
     pub json: bool,
 }
 
-/// Wall time and throughput of a run.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct Timing {
-    /// Wall time of the whole command, s.
-    pub wall_s: f64,
-    /// Samples per second of wall time.
-    pub samples_per_s: f64,
-    /// Summed per-sample wall time over (threads × wall time of the parallel part): how busy
-    /// the workers were kept. A machine shared with other work slows each sample and leaves
-    /// this high; `cpu_utilisation` shows that case.
-    pub parallel_efficiency: f64,
-    /// CPU time of the process (user + system), s (`null` where the system does not say).
-    pub cpu_s: Option<f64>,
-    /// `cpu_s` over (threads × wall time): below `parallel_efficiency` when other processes
-    /// took the cores.
-    pub cpu_utilisation: Option<f64>,
-    /// Worker threads.
-    pub threads: usize,
-}
-
-/// A sample that could not be run.
-#[derive(Debug, Clone, Serialize)]
-pub struct Failure {
-    /// Sample index.
-    pub index: usize,
-    /// Why.
-    pub error: String,
-}
-
-/// What `tracksim ensemble --json` prints.
-#[derive(Debug, Serialize)]
-pub struct EnsembleReport {
-    /// The run's header (version, method, seed, samples, vary, targets, input digest).
-    #[serde(flatten)]
-    pub header: Header,
-    /// Samples that ran without error.
-    pub succeeded: usize,
-    /// The varied bands, as `tracksim bands` lists them.
-    pub parameters: Vec<Listed>,
-    /// Per target: P5-P50-P95 and the paper's percentiles.
-    pub rows: Vec<BandRow>,
-    /// How `sensitivity` is computed.
-    pub sensitivity_method: &'static str,
-    /// First-order index of each band on the steering delta and the with-steer fuel, per target.
-    pub sensitivity: Vec<SensitivityEntry>,
-    /// Samples that could not be run.
-    pub failures: Vec<Failure>,
-    /// Wall time (`null` for a merge).
-    pub timing: Option<Timing>,
-}
-
-const GROUPS: [&str; 3] = ["vehicle", "course", "curvature"];
-
-fn check_vary(vary: &[String]) -> anyhow::Result<Vec<String>> {
-    let mut out = Vec::new();
-    for v in vary {
-        let v = v.trim();
-        if !GROUPS.contains(&v) {
-            anyhow::bail!(
-                "--vary: `{v}` is not a group; groups are {}",
-                GROUPS.join(", ")
-            );
-        }
-        if v == "curvature" {
-            anyhow::bail!(
-                "--vary curvature: the GPS-sampled curvature source is not available in this \
-                 version; vary vehicle and course"
-            );
-        }
-        if !out.iter().any(|o: &String| o == v) {
-            out.push(v.to_string());
-        }
-    }
-    if out.is_empty() {
-        anyhow::bail!("--vary: give at least one group");
-    }
-    Ok(out)
-}
-
 fn direction(d: Option<DirectionChoice>) -> Option<Direction> {
     d.map(|d| match d {
         DirectionChoice::Cw => Direction::Cw,
         DirectionChoice::Ccw => Direction::Ccw,
     })
-}
-
-fn write_file(path: &Path, text: &str) -> anyhow::Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| anyhow::anyhow!("{}: cannot create folder: {e}", dir.display()))?;
-    }
-    crate::files::write_replacing(path, text.as_bytes())
-        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
 }
 
 /// Runs the command.
@@ -225,110 +132,33 @@ pub fn run(vehicle: &VehicleSource, args: &EnsembleArgs) -> anyhow::Result<()> {
 }
 
 fn run_ensemble(vehicle: &VehicleSource, a: &RunArgs) -> anyhow::Result<()> {
-    let wall = std::time::Instant::now();
-    if a.method != MethodChoice::Quasi {
-        anyhow::bail!(
-            "--method {}: only the quasi-dynamic method runs as an ensemble in this version",
-            a.method.name()
-        );
-    }
-    let vary = check_vary(&a.vary)?;
-    if a.samples == 0 {
-        anyhow::bail!("--samples must be at least 1");
-    }
-    let shard = a.shard.unwrap_or(Shard::WHOLE);
+    let opts = EnsembleOptions {
+        samples: a.samples,
+        seed: a.seed,
+        method: a.method.into(),
+        course: a.course.course.clone(),
+        direction: direction(a.course.direction),
+        vary: a.vary.clone(),
+        targets_kph: a.speeds.0.clone(),
+        shard: a.shard.unwrap_or(Shard::WHOLE),
+        threads: a.threads,
+        progress: !a.json,
+    };
+    opts.check()?;
+    let shard = opts.shard;
     if shard != Shard::WHOLE && a.out.is_none() {
         anyhow::bail!("--shard {}/{} needs --out FILE", shard.index, shard.count);
     }
     if let Some(dir) = &a.plots {
         crate::plot::plot_dir(dir)?;
     }
-    let files = input_files(vehicle, &a.course, None)?;
-    let course = files
-        .iter()
-        .find(|f| f.group == Group::Course)
-        .cloned()
-        .ok_or_else(|| {
-            anyhow::anyhow!(
-                "--course {}: an ensemble needs a segment-TOML course (a CSV or GPX track has no bands)",
-                a.course.course
-            )
-        })?;
-    let parameters: Vec<Listed> = crate::bands::list::list(&files)?
-        .into_iter()
-        .filter(|l| match l.group {
-            Group::Vehicle => vary.iter().any(|v| v == "vehicle"),
-            Group::Course => vary.iter().any(|v| v == "course"),
-            Group::Driver => false,
-        })
-        .collect();
-    design::check(a.samples, parameters.len())?;
-    let setup = Setup {
-        vehicle: files[0].clone(),
-        course: course.clone(),
-        direction: direction(a.course.direction),
-        parameters,
-        targets_kph: a.speeds.0.clone(),
-        seed: a.seed,
-    };
-    let header = Header {
-        format: FORMAT.to_string(),
-        version: env!("CARGO_PKG_VERSION").to_string(),
-        method: a.method.name().to_string(),
-        seed: a.seed,
-        samples: a.samples,
-        vary,
-        targets_kph: setup.targets_kph.clone(),
-        inputs_digest: digest(&[
-            &setup.vehicle.text,
-            &setup.course.text,
-            &format!("{:?}", setup.direction),
-        ]),
-    };
-    let range = shard.range(a.samples);
-    let threads = crate::parallel::threads_or_default(a.threads).clamp(1, range.len().max(1));
-    let bar = if a.json {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new(range.len() as u64)
-    };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "ensemble samples {bar:30} {pos}/{len} [{elapsed} / {eta}]",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    let tp = std::time::Instant::now();
-    let results: Vec<SampleResult> = crate::parallel::map(range.len(), threads, |k| {
-        let r = sample(&setup, range.start + k);
-        bar.inc(1);
-        r
-    });
-    let par_s = tp.elapsed().as_secs_f64();
-    bar.finish_and_clear();
-    let busy: f64 = results.iter().map(|r| r.wall_s).sum();
-    let file = SamplesFile {
-        header,
-        shard,
-        parameters: setup.parameters.clone(),
-        results,
-    };
+    let run = job::run(vehicle, &opts)?;
     if let Some(out) = &a.out {
-        write_file(out, &serde_json::to_string(&file)?)?;
+        job::write_samples(out, &run.file)?;
     }
-    let timing = Timing {
-        wall_s: wall.elapsed().as_secs_f64(),
-        samples_per_s: range.len() as f64 / wall.elapsed().as_secs_f64(),
-        parallel_efficiency: if par_s > 0.0 {
-            busy / (threads as f64 * par_s)
-        } else {
-            1.0
-        },
-        threads,
-        cpu_s: cpu_seconds(),
-        cpu_utilisation: cpu_seconds().map(|c| c / (threads as f64 * wall.elapsed().as_secs_f64())),
-    };
+    let timing = run.timing;
     if shard != Shard::WHOLE {
+        let range = shard.range(a.samples);
         let msg = format!(
             "shard {}/{}: samples {}..{} of {} written to {} ({:.1} s)",
             shard.index,
@@ -350,36 +180,22 @@ fn run_ensemble(vehicle: &VehicleSource, a: &RunArgs) -> anyhow::Result<()> {
         println!("{msg}");
         return Ok(());
     }
-    report(file, Some(timing), a.plots.as_deref(), a.json, &course.name)
-}
-
-/// User plus system CPU time of this process so far, s.
-#[cfg(unix)]
-fn cpu_seconds() -> Option<f64> {
-    // SAFETY: getrusage writes one rusage struct into the zeroed value we own.
-    let mut r: libc::rusage = unsafe { std::mem::zeroed() };
-    let ok = unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut r) } == 0;
-    let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-    ok.then(|| tv(r.ru_utime) + tv(r.ru_stime))
-}
-
-/// No CPU time where there is no getrusage.
-#[cfg(not(unix))]
-fn cpu_seconds() -> Option<f64> {
-    None
+    report(
+        run.file,
+        Some(timing),
+        a.plots.as_deref(),
+        a.json,
+        &run.course_name,
+    )
 }
 
 fn merge(m: &MergeArgs) -> anyhow::Result<()> {
     if let Some(dir) = &m.plots {
         crate::plot::plot_dir(dir)?;
     }
-    let mut files = Vec::with_capacity(m.files.len());
-    for p in &m.files {
-        files.push((p.display().to_string(), samples_file::read(p)?));
-    }
-    let merged = samples_file::merge(files)?;
+    let merged = job::merge_files(&m.files)?;
     if let Some(out) = &m.out {
-        write_file(out, &serde_json::to_string(&merged)?)?;
+        job::write_samples(out, &merged)?;
     }
     report(merged, None, m.plots.as_deref(), m.json, "merged shards")
 }
@@ -391,27 +207,7 @@ fn report(
     json: bool,
     course: &str,
 ) -> anyhow::Result<()> {
-    let (rows, sensitivity) = summarise(&file.parameters, &file.header.targets_kph, &file.results);
-    let failures: Vec<Failure> = file
-        .results
-        .iter()
-        .filter_map(|r| {
-            r.error.as_ref().map(|e| Failure {
-                index: r.index,
-                error: e.clone(),
-            })
-        })
-        .collect();
-    let rep = EnsembleReport {
-        succeeded: file.results.len() - failures.len(),
-        header: file.header,
-        parameters: file.parameters,
-        rows,
-        sensitivity_method: SENSITIVITY_METHOD,
-        sensitivity,
-        failures,
-        timing,
-    };
+    let rep = job::report(file, timing);
     if let Some(dir) = plots {
         crate::plot::ensemble::write_ensemble_plots(dir, &rep.rows, &rep.sensitivity)?;
     }

@@ -138,13 +138,18 @@ pub fn read(path: &std::path::Path) -> Result<SamplesFile, MergeError> {
         file: file.clone(),
         message: format!("cannot read: {e}"),
     })?;
-    let f: SamplesFile = serde_json::from_str(&text).map_err(|e| MergeError::Read {
-        file: file.clone(),
+    parse(&file, &text)
+}
+
+/// Parses a samples file's text; `file` names it in errors.
+pub fn parse(file: &str, text: &str) -> Result<SamplesFile, MergeError> {
+    let f: SamplesFile = serde_json::from_str(text).map_err(|e| MergeError::Read {
+        file: file.to_string(),
         message: format!("not an ensemble samples file: {e}"),
     })?;
     if f.header.format != FORMAT {
         return Err(MergeError::Read {
-            file,
+            file: file.to_string(),
             message: format!("format `{}` is not `{FORMAT}`", f.header.format),
         });
     }

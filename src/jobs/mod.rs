@@ -8,8 +8,12 @@
 //! | `lap.rs` | `tracksim lap`: one recorded dynamic run round the course |
 //! | `quasi.rs` | `tracksim quasi`: the quasi-dynamic method in Table 1's layout |
 //! | `compare.rs` | `tracksim compare`: dynamic laps beside the quasi method and the paper |
+//! | `bands.rs` | `tracksim bands`: the parameter bands of the input files |
+//! | `ensemble.rs` | `tracksim ensemble`: the quasi method over a Sobol sample of the bands, shards, merging |
 
+pub mod bands;
 pub mod compare;
+pub mod ensemble;
 pub mod inputs;
 pub mod lap;
 pub mod quasi;

@@ -1,0 +1,408 @@
+//! `tracksim ensemble`: Table 1 as bands. The quasi-dynamic method over a scrambled Sobol
+//! sample of the vehicle and course bands, with P5-P50-P95 per target, the paper's percentiles
+//! and first-order sensitivity indices; shards of a run written as samples files and merged.
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::bands::input_files;
+use crate::bands::list::{Group, Listed};
+use crate::cli::VehicleSource;
+use crate::course::Direction;
+use crate::ensemble::design;
+use crate::ensemble::evaluate::{sample, SampleResult, Setup};
+use crate::ensemble::samples_file::{self, digest, Header, SamplesFile, Shard, FORMAT};
+use crate::ensemble::sensitivity::SENSITIVITY_METHOD;
+use crate::ensemble::summary::{summarise, BandRow, SensitivityEntry};
+
+/// Which model the ensemble runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// The source paper's quasi-dynamic method (both laps per target).
+    Quasi,
+    /// The fully dynamic model with the PID driver.
+    Dynamic,
+    /// Both.
+    Both,
+}
+
+impl Method {
+    /// The method's name as `--method` spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Quasi => "quasi",
+            Self::Dynamic => "dynamic",
+            Self::Both => "both",
+        }
+    }
+
+    /// Parses `quasi`, `dynamic` or `both`.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "quasi" => Ok(Self::Quasi),
+            "dynamic" => Ok(Self::Dynamic),
+            "both" => Ok(Self::Both),
+            other => Err(format!(
+                "--method {other}: expected one of quasi, dynamic, both"
+            )),
+        }
+    }
+}
+
+/// The groups of bands `vary` can name.
+pub const GROUPS: [&str; 3] = ["vehicle", "course", "curvature"];
+
+/// What an ensemble run computes.
+#[derive(Debug, Clone)]
+pub struct EnsembleOptions {
+    /// Number of samples N of the whole run.
+    pub samples: usize,
+    /// Seed of the scrambled Sobol design.
+    pub seed: u32,
+    /// Which model to run.
+    pub method: Method,
+    /// The course: a built-in name or a segment-TOML file.
+    pub course: String,
+    /// Direction round the loop (`None`: the course file's own).
+    pub direction: Option<Direction>,
+    /// Groups of bands that vary (of [`GROUPS`]).
+    pub vary: Vec<String>,
+    /// Target speeds, km/h.
+    pub targets_kph: Vec<f64>,
+    /// Which part of the run to compute ([`Shard::WHOLE`]: all of it).
+    pub shard: Shard,
+    /// Worker threads (`None`: all cores).
+    pub threads: Option<usize>,
+    /// Show a progress bar of the samples on the terminal.
+    pub progress: bool,
+}
+
+impl EnsembleOptions {
+    /// `samples` samples of `seed` on the Munson course, the vehicle and course bands varied, at
+    /// `targets_kph` (km/h), the whole run, all cores, no progress bar.
+    pub fn new(samples: usize, seed: u32, targets_kph: Vec<f64>) -> Self {
+        Self {
+            samples,
+            seed,
+            method: Method::Quasi,
+            course: "munson".into(),
+            direction: None,
+            vary: vec!["vehicle".into(), "course".into()],
+            targets_kph,
+            shard: Shard::WHOLE,
+            threads: None,
+            progress: false,
+        }
+    }
+
+    /// Checks the method, the varied groups and the sample count; returns the varied groups
+    /// without repeats.
+    pub fn check(&self) -> anyhow::Result<Vec<String>> {
+        if self.method != Method::Quasi {
+            anyhow::bail!(
+                "--method {}: only the quasi-dynamic method runs as an ensemble in this version",
+                self.method.name()
+            );
+        }
+        let vary = check_vary(&self.vary)?;
+        if self.samples == 0 {
+            anyhow::bail!("--samples must be at least 1");
+        }
+        Ok(vary)
+    }
+}
+
+/// Wall time and throughput of a run.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Timing {
+    /// Wall time of the whole command, s.
+    pub wall_s: f64,
+    /// Samples per second of wall time.
+    pub samples_per_s: f64,
+    /// Summed per-sample wall time over (threads × wall time of the parallel part): how busy
+    /// the workers were kept. A machine shared with other work slows each sample and leaves
+    /// this high; `cpu_utilisation` shows that case.
+    pub parallel_efficiency: f64,
+    /// CPU time of the process (user + system), s (`null` where the system does not say).
+    pub cpu_s: Option<f64>,
+    /// `cpu_s` over (threads × wall time): below `parallel_efficiency` when other processes
+    /// took the cores.
+    pub cpu_utilisation: Option<f64>,
+    /// Worker threads.
+    pub threads: usize,
+}
+
+/// A sample that could not be run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Failure {
+    /// Sample index.
+    pub index: usize,
+    /// Why.
+    pub error: String,
+}
+
+/// What `tracksim ensemble --json` prints.
+#[derive(Debug, Serialize)]
+pub struct EnsembleReport {
+    /// The run's header (version, method, seed, samples, vary, targets, input digest).
+    #[serde(flatten)]
+    pub header: Header,
+    /// Samples that ran without error.
+    pub succeeded: usize,
+    /// The varied bands, as `tracksim bands` lists them.
+    pub parameters: Vec<Listed>,
+    /// Per target: P5-P50-P95 and the paper's percentiles.
+    pub rows: Vec<BandRow>,
+    /// How `sensitivity` is computed.
+    pub sensitivity_method: &'static str,
+    /// First-order index of each band on the steering delta and the with-steer fuel, per target.
+    pub sensitivity: Vec<SensitivityEntry>,
+    /// Samples that could not be run.
+    pub failures: Vec<Failure>,
+    /// Wall time (`null` for a merge).
+    pub timing: Option<Timing>,
+}
+
+/// A run or a shard of one: the samples file it writes and its timing.
+#[derive(Debug, Clone)]
+pub struct EnsembleRun {
+    /// The samples (the shard's, or all of them).
+    pub file: SamplesFile,
+    /// Wall time and throughput.
+    pub timing: Timing,
+    /// The course's name.
+    pub course_name: String,
+}
+
+fn check_vary(vary: &[String]) -> anyhow::Result<Vec<String>> {
+    let mut out = Vec::new();
+    for v in vary {
+        let v = v.trim();
+        if !GROUPS.contains(&v) {
+            anyhow::bail!(
+                "--vary: `{v}` is not a group; groups are {}",
+                GROUPS.join(", ")
+            );
+        }
+        if v == "curvature" {
+            anyhow::bail!(
+                "--vary curvature: the GPS-sampled curvature source is not available in this \
+                 version; vary vehicle and course"
+            );
+        }
+        if !out.iter().any(|o: &String| o == v) {
+            out.push(v.to_string());
+        }
+    }
+    if out.is_empty() {
+        anyhow::bail!("--vary: give at least one group");
+    }
+    Ok(out)
+}
+
+/// Runs the samples of `opts.shard` of the ensemble `opts` describes on `vehicle`.
+pub fn run(vehicle: &VehicleSource, opts: &EnsembleOptions) -> anyhow::Result<EnsembleRun> {
+    let wall = std::time::Instant::now();
+    let vary = opts.check()?;
+    crate::jobs::inputs::check_speeds(&opts.targets_kph)
+        .map_err(|e| anyhow::anyhow!("--speeds: {e}"))?;
+    let files = input_files(vehicle, &opts.course, None)?;
+    let course = files
+        .iter()
+        .find(|f| f.group == Group::Course)
+        .cloned()
+        .ok_or_else(|| {
+            anyhow::anyhow!(
+                "--course {}: an ensemble needs a segment-TOML course (a CSV or GPX track has no bands)",
+                opts.course
+            )
+        })?;
+    let parameters: Vec<Listed> = crate::bands::list::list(&files)?
+        .into_iter()
+        .filter(|l| match l.group {
+            Group::Vehicle => vary.iter().any(|v| v == "vehicle"),
+            Group::Course => vary.iter().any(|v| v == "course"),
+            Group::Driver => false,
+        })
+        .collect();
+    design::check(opts.samples, parameters.len())?;
+    let setup = Setup {
+        vehicle: files[0].clone(),
+        course: course.clone(),
+        direction: opts.direction,
+        parameters,
+        targets_kph: opts.targets_kph.clone(),
+        seed: opts.seed,
+    };
+    let header = Header {
+        format: FORMAT.to_string(),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        method: opts.method.name().to_string(),
+        seed: opts.seed,
+        samples: opts.samples,
+        vary,
+        targets_kph: setup.targets_kph.clone(),
+        inputs_digest: digest(&[
+            &setup.vehicle.text,
+            &setup.course.text,
+            &format!("{:?}", setup.direction),
+        ]),
+    };
+    let range = opts.shard.range(opts.samples);
+    let threads = crate::parallel::threads_or_default(opts.threads).clamp(1, range.len().max(1));
+    let bar = if opts.progress {
+        indicatif::ProgressBar::new(range.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "ensemble samples {bar:30} {pos}/{len} [{elapsed} / {eta}]",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let tp = std::time::Instant::now();
+    let results: Vec<SampleResult> = crate::parallel::map(range.len(), threads, |k| {
+        let r = sample(&setup, range.start + k);
+        bar.inc(1);
+        r
+    });
+    let par_s = tp.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let busy: f64 = results.iter().map(|r| r.wall_s).sum();
+    let file = SamplesFile {
+        header,
+        shard: opts.shard,
+        parameters: setup.parameters,
+        results,
+    };
+    let wall_s = wall.elapsed().as_secs_f64();
+    let cpu_s = cpu_seconds();
+    let timing = Timing {
+        wall_s,
+        samples_per_s: range.len() as f64 / wall_s,
+        parallel_efficiency: if par_s > 0.0 {
+            busy / (threads as f64 * par_s)
+        } else {
+            1.0
+        },
+        threads,
+        cpu_s,
+        cpu_utilisation: cpu_s.map(|c| c / (threads as f64 * wall_s)),
+    };
+    Ok(EnsembleRun {
+        file,
+        timing,
+        course_name: course.name,
+    })
+}
+
+/// The report of a whole run's (or merged shards') samples: the bands per target, the
+/// sensitivity indices and the failures, with `timing` (`None` for a merge).
+pub fn report(file: SamplesFile, timing: Option<Timing>) -> EnsembleReport {
+    let (rows, sensitivity) = summarise(&file.parameters, &file.header.targets_kph, &file.results);
+    let failures: Vec<Failure> = file
+        .results
+        .iter()
+        .filter_map(|r| {
+            r.error.as_ref().map(|e| Failure {
+                index: r.index,
+                error: e.clone(),
+            })
+        })
+        .collect();
+    EnsembleReport {
+        succeeded: file.results.len() - failures.len(),
+        header: file.header,
+        parameters: file.parameters,
+        rows,
+        sensitivity_method: SENSITIVITY_METHOD,
+        sensitivity,
+        failures,
+        timing,
+    }
+}
+
+/// A samples file's text (JSON), as `--out` writes it.
+pub fn samples_text(file: &SamplesFile) -> anyhow::Result<String> {
+    Ok(serde_json::to_string(file)?)
+}
+
+/// Writes a samples file to `path` whole (under a partial name, renamed when complete),
+/// creating its folder.
+pub fn write_samples(path: &Path, file: &SamplesFile) -> anyhow::Result<()> {
+    let text = samples_text(file)?;
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow::anyhow!("{}: cannot create folder: {e}", dir.display()))?;
+    }
+    crate::files::write_replacing(path, text.as_bytes())
+        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+}
+
+/// Reads the shards' samples files at `paths` and merges them into the whole run's.
+pub fn merge_files(paths: &[impl AsRef<Path>]) -> anyhow::Result<SamplesFile> {
+    let mut files = Vec::with_capacity(paths.len());
+    for p in paths {
+        let p = p.as_ref();
+        files.push((p.display().to_string(), samples_file::read(p)?));
+    }
+    Ok(samples_file::merge(files)?)
+}
+
+/// Merges shards given as (name for errors, samples file text) into the whole run's.
+pub fn merge_texts(texts: &[(String, String)]) -> anyhow::Result<SamplesFile> {
+    let mut files = Vec::with_capacity(texts.len());
+    for (name, text) in texts {
+        files.push((name.clone(), samples_file::parse(name, text)?));
+    }
+    Ok(samples_file::merge(files)?)
+}
+
+/// User plus system CPU time of this process so far, s.
+#[cfg(unix)]
+fn cpu_seconds() -> Option<f64> {
+    // SAFETY: getrusage writes one rusage struct into the zeroed value we own.
+    let mut r: libc::rusage = unsafe { std::mem::zeroed() };
+    let ok = unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut r) } == 0;
+    let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    ok.then(|| tv(r.ru_utime) + tv(r.ru_stime))
+}
+
+/// No CPU time where there is no getrusage.
+#[cfg(not(unix))]
+fn cpu_seconds() -> Option<f64> {
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_options_and_shard_texts_are_named() {
+        let mut o = EnsembleOptions::new(4, 1, vec![30.0]);
+        o.vary = vec!["tyres".into()];
+        assert!(o.check().unwrap_err().to_string().contains("`tyres`"));
+        o.vary = vec!["vehicle".into()];
+        o.method = Method::Dynamic;
+        assert!(o
+            .check()
+            .unwrap_err()
+            .to_string()
+            .contains("--method dynamic"));
+        assert_eq!(Method::parse("both"), Ok(Method::Both));
+        assert!(Method::parse("exact").unwrap_err().contains("exact"));
+        let e = merge_texts(&[("shard-a".into(), "{}".into())]).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("shard-a: not an ensemble samples file"),
+            "{e}"
+        );
+        assert!(merge_texts(&[])
+            .unwrap_err()
+            .to_string()
+            .contains("at least one"));
+    }
+}
