@@ -3,9 +3,9 @@
 #
 # 1. `cargo test --workspace`.
 # 2. A virtual environment of its own ($CARGO_TARGET_DIR/python-venv, default target/) with
-#    maturin, pytest, pyarrow and rerun-sdk from PyPI; the package (python/) built in the dev
-#    profile, so it links the tracksim library that step 1 compiled, and installed there;
-#    pytest over python/tests against the tracksim binary of the same build.
+#    maturin, pytest, pyarrow, dask, distributed and rerun-sdk from PyPI; the package (python/)
+#    built in the dev profile, so it links the tracksim library that step 1 compiled, and
+#    installed there; pytest over python/tests against the tracksim binary of the same build.
 #
 # Environment: PYTHON (interpreter for the venv, default python3, 3.9 or later),
 # CARGO_TARGET_DIR (build folder, default ./target).
@@ -27,6 +27,8 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 pip_install() { "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "$@"; }
 pip_install "maturin>=1.9.4,<2" "pytest>=7" "pyarrow>=14"
+# The Dask test runs an ensemble on a LocalCluster of two worker processes.
+pip_install "dask>=2023.1" "distributed>=2023.1"
 # The .rrd read-back test needs the Rerun SDK of the recording's version; without it that test
 # is skipped and says why.
 pip_install "rerun-sdk==0.36.3" || echo "test-all: rerun-sdk 0.36.3 not installed; the .rrd test will be skipped" >&2

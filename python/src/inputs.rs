@@ -121,6 +121,12 @@ pub fn parse_direction(direction: Option<&str>) -> PyResult<Option<Direction>> {
 
 #[pymethods]
 impl Course {
+    /// What the course was loaded from: a built-in name or a file path.
+    #[getter]
+    fn source(&self) -> &str {
+        &self.source
+    }
+
     /// The course's name (a built-in name or the file's).
     #[getter]
     fn name(&self) -> &str {

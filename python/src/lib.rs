@@ -6,6 +6,7 @@
 //! come back as [`columns::SignalColumns`], whose buffers Arrow wraps without copying.
 
 mod columns;
+mod ensembles;
 mod errors;
 mod inputs;
 mod runs;
@@ -31,6 +32,9 @@ fn _tracksim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(runs::lap, m)?)?;
     m.add_function(wrap_pyfunction!(runs::quasi, m)?)?;
     m.add_function(wrap_pyfunction!(runs::compare, m)?)?;
+    m.add_function(wrap_pyfunction!(ensembles::bands, m)?)?;
+    m.add_function(wrap_pyfunction!(ensembles::ensemble, m)?)?;
+    m.add_function(wrap_pyfunction!(ensembles::ensemble_merge, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

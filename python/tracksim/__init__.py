@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import json
 import os
-from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple, Union
 
 from . import _tracksim
 from ._tracksim import (
@@ -49,7 +49,10 @@ __all__ = [
     "TABLE1_SPEEDS_KPH",
     "Vehicle",
     "__version__",
+    "bands",
     "compare",
+    "ensemble",
+    "ensemble_merge",
     "lap",
     "load_course",
     "load_driver",
@@ -260,3 +263,132 @@ def compare(
         record_hz=float(record_hz),
     )
     return json.loads(report)
+
+
+#: The groups of bands an ensemble varies by default (``--vary``).
+DEFAULT_VARY = ("vehicle", "course")
+
+
+def _course_source(course: Union[PathLike, Course]) -> str:
+    if isinstance(course, Course):
+        return course.source
+    return os.fspath(course)
+
+
+def _driver_path(driver: Union[None, PathLike, Driver]) -> Optional[str]:
+    if isinstance(driver, Driver):
+        return None if driver.path is None else os.fspath(driver.path)
+    return _fspath(driver)
+
+
+def bands(
+    vehicle: Optional[Vehicle] = None,
+    course: Union[PathLike, Course] = "munson",
+    driver: Union[None, PathLike, Driver] = None,
+) -> Dict[str, Any]:
+    """Every parameter band of the vehicle, course and driver files, as
+    ``tracksim bands --json``: ``{"parameters": [...]}``, vehicle file first, then course,
+    then driver. Each entry has ``group``, ``name``, ``file``, ``key``, ``nominal``, ``low``
+    and ``high`` (in the value's own units, e.g. N, m, kW; or a factor / offset for a
+    whole-curve ``scale`` / ``shift``), ``distribution``, ``applies`` and ``source``.
+
+    ``course`` is a built-in name, a segment-TOML file or a :class:`Course` (a CSV or GPX track
+    has no bands); ``driver`` a driver file or :class:`Driver` (default: the embedded
+    ``drivers/pid-follower.toml``); ``vehicle`` defaults to the embedded Bradley.
+    """
+    report = _tracksim.bands(
+        vehicle if vehicle is not None else load_vehicle(),
+        course=_course_source(course),
+        driver=_driver_path(driver),
+    )
+    return json.loads(report)
+
+
+def _shard(shard: Union[None, str, Tuple[int, int]]) -> Optional[Tuple[int, int]]:
+    if shard is None:
+        return None
+    if isinstance(shard, str):
+        i, sep, n = shard.partition("/")
+        try:
+            return (int(i), int(n))
+        except ValueError:
+            raise InputError(f"--shard {shard}: expected I/N, e.g. 1/2") from None
+    i, n = shard
+    return (int(i), int(n))
+
+
+def ensemble(
+    samples: int = 256,
+    seed: int = 1,
+    method: str = "quasi",
+    course: Union[PathLike, Course] = "munson",
+    vary: Sequence[str] = DEFAULT_VARY,
+    speeds: Sequence[float] = TABLE1_SPEEDS_KPH,
+    shard: Union[None, str, Tuple[int, int]] = None,
+    threads: Optional[int] = None,
+    *,
+    vehicle: Optional[Vehicle] = None,
+    direction: Optional[str] = None,
+) -> Union[Dict[str, Any], str]:
+    """Table 1 as bands, as ``tracksim ensemble --json``: the quasi-dynamic method over a
+    scrambled Sobol sample of ``samples`` points (N; a power of two stratifies every band
+    exactly) with design seed ``seed``, at each target speed in ``speeds`` (km/h).
+
+    Returns the report: the run's header (``format``, ``version``, ``method``, ``seed``,
+    ``samples``, ``vary``, ``targets_kph`` in km/h, ``inputs_digest``), ``succeeded``,
+    ``parameters`` (the varied bands, as :func:`bands` lists them), ``rows`` (per target
+    ``target_kph``; P5-P50-P95 of ``no_steer`` / ``steer`` average speed in km/h and fuel in
+    L/100 km, of ``steer_delta_pct`` in %; the paper's values with their percentile among the
+    samples), ``sensitivity_method``, ``sensitivity`` (first-order indices, 0-1),
+    ``failures`` and ``timing`` (``wall_s`` in s, ``samples_per_s``, ``threads``, ...).
+
+    ``method`` is ``"quasi"`` (the only one that runs as an ensemble in this version);
+    ``course`` a built-in name, a segment-TOML file or a :class:`Course`; ``vary`` the groups
+    of bands that vary (``"vehicle"``, ``"course"``); ``threads`` defaults to all cores and
+    does not change the numbers; ``vehicle`` defaults to the embedded Bradley; ``direction``
+    (``"cw"``/``"ccw"``) turns the loop round.
+
+    With ``shard`` = ``(I, N)`` or ``"I/N"`` only shard I of N runs (the samples split in N
+    contiguous parts) and the result is that shard's samples file as JSON text (what
+    ``tracksim ensemble --shard I/N --out FILE`` writes); :func:`ensemble_merge` joins the N
+    texts into the whole run's report.
+    """
+    out = _tracksim.ensemble(
+        vehicle if vehicle is not None else load_vehicle(),
+        int(samples),
+        int(seed),
+        [float(s) for s in speeds],
+        method=method,
+        course=_course_source(course),
+        direction=direction,
+        vary=[str(v) for v in vary],
+        shard=_shard(shard),
+        threads=threads,
+    )
+    return out if shard is not None else json.loads(out)
+
+
+def ensemble_merge(shards: Sequence[Union[str, bytes, "os.PathLike[str]"]]) -> Dict[str, Any]:
+    """Merge shards of one ensemble run into its report, as
+    ``tracksim ensemble merge FILE... --json`` (``timing`` is ``None``): the same numbers as
+    the one run with the same seed and N.
+
+    Each shard is a samples file's text (``str`` or ``bytes``, as :func:`ensemble` returns it
+    in shard mode) or the path of a samples file (an :class:`os.PathLike`, e.g.
+    :class:`pathlib.Path`). Raises :class:`InputError` when the shards come from different
+    runs, a sample is missing or held twice, or a text is not a samples file.
+    """
+    named: List[Tuple[str, str]] = []
+    for k, s in enumerate(shards):
+        if isinstance(s, bytes):
+            named.append((f"shard {k + 1} (bytes)", s.decode("utf-8")))
+        elif isinstance(s, str):
+            named.append((f"shard {k + 1} (text)", s))
+        else:
+            path = os.fspath(s)
+            try:
+                with open(path, encoding="utf-8") as f:
+                    named.append((path, f.read()))
+            except OSError as e:
+                raise InputError(f"{path}: cannot read: {e.strerror}") from None
+    return json.loads(_tracksim.ensemble_merge(named))

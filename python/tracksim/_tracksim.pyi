@@ -30,6 +30,9 @@ class Course:
     """A course centreline resampled at 1 m."""
 
     @property
+    def source(self) -> str:
+        """What it was loaded from: a built-in name or a file path."""
+    @property
     def name(self) -> str: ...
     @property
     def length_m(self) -> float:
@@ -104,3 +107,24 @@ def compare(
     record_hz: float = 50.0,
 ) -> str:
     """The ``tracksim compare --json`` report as JSON text."""
+def bands(vehicle: Vehicle, course: str = "munson", driver: Optional[str] = None) -> str:
+    """The ``tracksim bands --json`` report (every band: nominal, low, high in the value's
+    units, distribution, source) as JSON text."""
+def ensemble(
+    vehicle: Vehicle,
+    samples: int,
+    seed: int,
+    speeds_kph: Sequence[float],
+    method: str = "quasi",
+    course: str = "munson",
+    direction: Optional[str] = None,
+    vary: Sequence[str] = ("vehicle", "course"),
+    shard: Optional[Tuple[int, int]] = None,
+    threads: Optional[int] = None,
+) -> str:
+    """``samples`` samples of seed ``seed`` at ``speeds_kph`` (km/h): the
+    ``tracksim ensemble --json`` report as JSON text; with ``shard`` = (I, N), shard I's
+    samples file text instead."""
+def ensemble_merge(shards: Sequence[Tuple[str, str]]) -> str:
+    """Merges (name, samples file text) pairs into the ``tracksim ensemble merge --json``
+    report (JSON text)."""

@@ -1,0 +1,105 @@
+//! The bands listing and ensembles: a whole run, one shard of it (its samples file's text) and
+//! the merge of shards. Each runs with the GIL released and returns JSON text, as the command's
+//! `--json` prints it (a shard: the samples file `--out` writes).
+
+use pyo3::prelude::*;
+use tracksim::ensemble::samples_file::Shard;
+use tracksim::jobs;
+use tracksim::jobs::ensemble::{EnsembleOptions, Method};
+
+use crate::errors::{input, to_py};
+use crate::inputs::{parse_direction, Vehicle};
+
+fn json<T: serde::Serialize>(value: &T) -> PyResult<String> {
+    serde_json::to_string(value).map_err(|e| to_py(e.into()))
+}
+
+/// Every parameter band of the vehicle, course (a built-in name or a segment-TOML file) and
+/// driver file (`None`: the embedded path follower); the `tracksim bands --json` report.
+#[pyfunction]
+#[pyo3(signature = (vehicle, course="munson", driver=None))]
+pub fn bands(
+    py: Python<'_>,
+    vehicle: &Vehicle,
+    course: &str,
+    driver: Option<std::path::PathBuf>,
+) -> PyResult<String> {
+    let source = vehicle.source.clone();
+    let report = py
+        .detach(|| jobs::bands::run(&source, course, driver.as_deref()))
+        .map_err(to_py)?;
+    json(&report)
+}
+
+/// An ensemble of `samples` samples with design seed `seed` at `speeds_kph` (km/h). With no
+/// `shard`, the `tracksim ensemble --json` report; with `shard` = (I, N), the samples file of
+/// shard I of N (what `--shard I/N --out FILE` writes).
+#[pyfunction]
+#[pyo3(signature = (vehicle, samples, seed, speeds_kph, method="quasi", course="munson", direction=None, vary=vec!["vehicle".to_string(), "course".to_string()], shard=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn ensemble(
+    py: Python<'_>,
+    vehicle: &Vehicle,
+    samples: usize,
+    seed: u32,
+    speeds_kph: Vec<f64>,
+    method: &str,
+    course: &str,
+    direction: Option<&str>,
+    vary: Vec<String>,
+    shard: Option<(usize, usize)>,
+    threads: Option<usize>,
+) -> PyResult<String> {
+    jobs::inputs::check_speeds(&speeds_kph).map_err(input)?;
+    let method = Method::parse(method).map_err(input)?;
+    let whole = shard.is_none();
+    let shard = match shard {
+        None => Shard::WHOLE,
+        Some((i, n)) => Shard::parse(&format!("{i}/{n}")).map_err(input)?,
+    };
+    if threads == Some(0) {
+        return Err(input("threads must be at least 1"));
+    }
+    let opts = EnsembleOptions {
+        samples,
+        seed,
+        method,
+        course: course.to_string(),
+        direction: parse_direction(direction)?,
+        vary,
+        targets_kph: speeds_kph,
+        shard,
+        threads,
+        progress: false,
+    };
+    let source = vehicle.source.clone();
+    let text = py
+        .detach(|| -> anyhow::Result<String> {
+            let run = jobs::ensemble::run(&source, &opts)?;
+            if whole {
+                Ok(serde_json::to_string(&jobs::ensemble::report(
+                    run.file,
+                    Some(run.timing),
+                ))?)
+            } else {
+                jobs::ensemble::samples_text(&run.file)
+            }
+        })
+        .map_err(to_py)?;
+    Ok(text)
+}
+
+/// Merges shards given as (name used in errors, samples file text) into the whole run's
+/// `tracksim ensemble merge --json` report.
+#[pyfunction]
+pub fn ensemble_merge(py: Python<'_>, shards: Vec<(String, String)>) -> PyResult<String> {
+    let text = py
+        .detach(|| -> anyhow::Result<String> {
+            let merged = jobs::ensemble::merge_texts(&shards)?;
+            Ok(serde_json::to_string(&jobs::ensemble::report(
+                merged, None,
+            ))?)
+        })
+        .map_err(to_py)?;
+    Ok(text)
+}

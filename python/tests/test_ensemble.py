@@ -1,0 +1,179 @@
+"""Bands and ensembles: the same reports as `tracksim bands` / `tracksim ensemble`, shards that
+merge into the one run, the command's messages on bad input, and a run on a Dask LocalCluster
+of two worker processes over TCP."""
+
+import re
+from pathlib import Path
+
+import pytest
+
+import tracksim
+from helpers import assert_same
+from test_errors import PREFIX, cli_message
+
+# Small, so the tests take seconds: 8 samples of seed 5 at two targets.
+SAMPLES = 8
+SEED = 5
+SPEEDS = (15.0, 45.0)
+SPEEDS_ARG = "15,45"
+
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _with_test_bands(text, bands):
+    """`text` (TOML) with its own `*_band` keys taken out and `bands` put in: {table: line}."""
+    text = "\n".join(
+        line for line in text.splitlines()
+        if not re.match(r"\s*\w+_band\s*=", line)
+    )
+    for table, line in bands.items():
+        head = f"\n{table}\n"
+        at = text.index(head) + len(head)
+        text = text[:at] + line + "\n" + text[at:]
+    return text
+
+
+@pytest.fixture(scope="module")
+def banded(tmp_path_factory):
+    """The embedded vehicle and the Munson course file with a known set of test bands (so the
+    test does not move when the files' own bands are revised): (vehicle path, course path)."""
+    d = tmp_path_factory.mktemp("banded")
+    v = d / "vehicle.toml"
+    c = d / "course.toml"
+    v.write_text(_with_test_bands(tracksim.load_vehicle().toml, {
+        "[surfaces.secondary_road]":
+            'mu_lateral_band = { low = 0.5, high = 0.7, source = "test band" }',
+        "[steering]":
+            'k1_slope_band = { low = 0.15, high = 0.30, distribution = "triangular", '
+            'source = "test band" }',
+    }))
+    c.write_text(_with_test_bands((REPO / "courses" / "munson.toml").read_text(), {
+        "[calibration]":
+            'radius_scale_band = { low = 0.60, high = 0.67, distribution = "normal", '
+            'source = "test band" }',
+    }))
+    return v, c
+
+
+def run_args(banded):
+    """The common keyword arguments of the package's ensemble calls."""
+    return dict(
+        samples=SAMPLES, seed=SEED, speeds=SPEEDS, course=str(banded[1]),
+        vehicle=tracksim.load_vehicle(banded[0]),
+    )
+
+
+def cli_args(banded, *extra, seed=SEED):
+    """The same run's command line."""
+    return (
+        "--vehicle", banded[0], "ensemble", "--course", banded[1], "--samples", SAMPLES,
+        "--seed", seed, "--speeds", SPEEDS_ARG, *extra,
+    )
+
+
+@pytest.fixture(scope="module")
+def cli_ensemble(cli_json, banded):
+    """`tracksim ensemble` with the module's inputs, seed and N."""
+    return cli_json(*cli_args(banded, "--threads", 2))
+
+
+def test_bands_equal_the_command(cli_json, banded):
+    v, c = banded
+    assert_same(tracksim.bands(), cli_json("bands"))
+    py = tracksim.bands(tracksim.load_vehicle(v), c)
+    assert_same(py, cli_json("--vehicle", v, "bands", "--course", c))
+    keys = {p["key"] for p in py["parameters"]}
+    assert {"surfaces.secondary_road.mu_lateral", "steering.k1_slope"} <= keys, keys
+    # the same bands from a Course object and an explicit driver file
+    drv = REPO / "drivers" / "pid-follower.toml"
+    again = tracksim.bands(tracksim.load_vehicle(v), tracksim.load_course(c), drv)
+    assert_same(again, cli_json("--vehicle", v, "bands", "--course", c, "--driver", drv))
+
+
+def test_ensemble_equals_the_command(cli_ensemble, banded):
+    py = tracksim.ensemble(**run_args(banded), threads=1)
+    assert_same(py, cli_ensemble)
+    assert py["samples"] == SAMPLES and py["succeeded"] == SAMPLES
+    assert [r["target_kph"] for r in py["rows"]] == list(SPEEDS)
+    assert len(py["parameters"]) == 3
+    assert py["timing"]["threads"] == 1 and py["timing"]["samples_per_s"] > 0.0
+    d = py["rows"][1]["steer_delta_pct"]
+    assert d["p5"] < d["p95"], "the bands move the steering delta"
+
+
+def test_shards_merge_into_the_one_run(cli, cli_ensemble, banded, tmp_path):
+    texts = [tracksim.ensemble(**run_args(banded), shard=(i, 2), threads=1) for i in (1, 2)]
+    assert all(isinstance(t, str) and '"tracksim-ensemble-samples"' in t for t in texts)
+    merged = tracksim.ensemble_merge([texts[1], texts[0].encode()])
+    assert merged["timing"] is None
+    assert_same(merged, cli_ensemble)
+    # a shard the command wrote merges with the package's, given by path
+    p = tmp_path / "s1.json"
+    out = cli(*cli_args(banded, "--shard", "1/2", "--out", p))
+    assert out.returncode == 0, out.stderr
+    assert_same(tracksim.ensemble_merge([p, texts[1]]), cli_ensemble)
+    # a missing shard: the command's message
+    with pytest.raises(tracksim.InputError) as e:
+        tracksim.ensemble_merge([p])
+    assert str(e.value) == cli_message(cli, "ensemble", "merge", p)
+    assert "missing shard" in str(e.value)
+    # a shard of another seed: the same message, naming the file
+    other = tmp_path / "other.json"
+    out = cli(*cli_args(banded, "--shard", "8/8", "--out", other, seed=SEED + 1))
+    assert out.returncode == 0, out.stderr
+    with pytest.raises(tracksim.InputError) as e:
+        tracksim.ensemble_merge([p, other])
+    assert str(e.value) == cli_message(cli, "ensemble", "merge", p, other)
+    assert "seed" in str(e.value) and "other.json" in str(e.value)
+    with pytest.raises(tracksim.InputError, match="not an ensemble samples file"):
+        tracksim.ensemble_merge(["{}"])
+
+
+@pytest.mark.parametrize(
+    "kwargs, args",
+    [
+        ({"vary": ["tyres"]}, ["--vary", "tyres"]),
+        ({"vary": ["curvature"]}, ["--vary", "curvature"]),
+        ({"method": "dynamic"}, ["--method", "dynamic"]),
+        ({"samples": 0}, ["--samples", "0"]),
+        ({"samples": 70000}, ["--samples", "70000"]),
+        ({"course": "circle-50m.csv"}, ["--course", "circle-50m.csv"]),
+    ],
+)
+def test_bad_ensemble_arguments(cli, kwargs, args):
+    with pytest.raises(tracksim.InputError) as e:
+        tracksim.ensemble(**{"samples": 4, "speeds": SPEEDS, **kwargs})
+    assert str(e.value) == cli_message(cli, "ensemble", "--speeds", SPEEDS_ARG, *args)
+
+
+def test_bad_shard_is_the_commands_message(cli):
+    with pytest.raises(tracksim.InputError) as e:
+        tracksim.ensemble(samples=4, speeds=SPEEDS, shard=(3, 2))
+    out = cli("ensemble", "--shard", "3/2", "--out", "never.json")
+    assert out.returncode != 0 and str(e.value) in out.stderr, (str(e.value), out.stderr)
+
+
+def test_dask_local_cluster_equals_the_command(cli_ensemble, banded):
+    distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed")
+    import tracksim.dask
+
+    with distributed.LocalCluster(
+        n_workers=2,
+        processes=True,
+        threads_per_worker=1,
+        protocol="tcp",
+        dashboard_address=None,
+    ) as cluster, distributed.Client(cluster) as client:
+        assert client.scheduler.address.startswith("tcp://")
+        assert len(client.nthreads()) == 2
+        with distributed.get_task_stream(client) as stream:
+            report = tracksim.dask.ensemble(client, **run_args(banded))
+        # where the shards ran: every shard a task, on both worker processes
+        ran = [t for t in stream.data if "_run_shard" in str(t.get("key"))]
+        workers = {t["worker"] for t in ran}
+    assert_same(report, cli_ensemble)
+    assert report["timing"]["shards"] == tracksim.dask.SHARDS_PER_THREAD * 2
+    assert report["timing"]["threads"] == 2
+    assert len(ran) == report["timing"]["shards"], stream.data
+    assert len(workers) == 2, workers
