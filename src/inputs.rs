@@ -21,16 +21,20 @@ pub enum InputKind {
     Vehicle,
     /// A driver file (`--driver F.toml`).
     Driver,
+    /// A course descriptor (`tracksim course generate F.toml`): parsed, checked, and its
+    /// course 0 of seed 0 generated and loaded.
+    CourseDescriptor,
 }
 
 impl InputKind {
     /// Every kind.
-    pub const ALL: [InputKind; 5] = [
+    pub const ALL: [InputKind; 6] = [
         InputKind::CourseCsv,
         InputKind::CourseGpx,
         InputKind::CourseToml,
         InputKind::Vehicle,
         InputKind::Driver,
+        InputKind::CourseDescriptor,
     ];
 
     /// The kind's short name (the fuzz target's and the corpus folder's name).
@@ -41,6 +45,7 @@ impl InputKind {
             InputKind::CourseToml => "course_toml",
             InputKind::Vehicle => "vehicle_toml",
             InputKind::Driver => "driver_toml",
+            InputKind::CourseDescriptor => "course_descriptor",
         }
     }
 
@@ -52,6 +57,7 @@ impl InputKind {
             InputKind::CourseToml => "course.toml",
             InputKind::Vehicle => "vehicle.toml",
             InputKind::Driver => "driver.toml",
+            InputKind::CourseDescriptor => "descriptor.toml",
         }
     }
 
@@ -70,6 +76,11 @@ impl InputKind {
             }
             InputKind::Driver => {
                 return DriverFile::parse(file, text)
+                    .map(drop)
+                    .map_err(|e| e.to_string())
+            }
+            InputKind::CourseDescriptor => {
+                return crate::course::generate::generate_all(file, text, 0, 1)
                     .map(drop)
                     .map_err(|e| e.to_string())
             }

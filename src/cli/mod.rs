@@ -6,6 +6,7 @@
 mod bands;
 mod calibrate;
 mod compare;
+mod course;
 mod course_arg;
 mod drive;
 mod ensemble;
@@ -93,6 +94,11 @@ pub enum Command {
     /// high (in the value's units, or a factor / offset for a whole-curve scale / shift), the
     /// distribution and the band's source.
     Bands(bands::BandsArgs),
+    /// Course tools: `course generate DESCRIPTOR --seed S [--count N] --out DIR` draws closed,
+    /// non-self-intersecting courses (segment TOML) from a descriptor of length (m), turns,
+    /// switchbacks, radii (m), angles (degrees), clothoids (m) and elevation statistics (relief
+    /// m, peak grade %, grade RMS %), each a value or a band with its source.
+    Course(course::CourseCmdArgs),
     /// Measures the speed loop by relay feedback at each target speed (km/h) and writes the
     /// driver file with the gain schedule (Ku, Tu, bias throttle) and the tuning rule; every
     /// other parameter is copied from the input driver file.
@@ -127,6 +133,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Compare(args)) => compare::run(&vehicle, &args),
         Some(Command::Bands(args)) => bands::run(&vehicle, &args),
         Some(Command::Ensemble(args)) => ensemble::run(&vehicle, &args),
+        Some(Command::Course(args)) => course::run(&args),
         None => compare::run(&vehicle, &compare::CompareArgs::bare()),
     }
 }

@@ -22,6 +22,7 @@ pub mod builtin;
 pub mod design;
 pub mod elevation;
 pub mod error;
+pub mod generate;
 pub mod geodesy;
 pub mod geometry;
 pub mod import_csv;
