@@ -8,6 +8,7 @@ use proptest::prelude::*;
 use tracksim::course::design::{report, CLOSURE_TOL_M};
 use tracksim::course::generate::{
     generate, generate_all, Descriptor, GenerateError, DETECTED_ANGLE_TOL_DEG, MAX_ATTEMPTS,
+    PROFILE_DRAWS,
 };
 use tracksim::course::{Course, Direction};
 
@@ -260,21 +261,16 @@ fn a_descriptor_no_course_can_meet_names_the_constraint_after_bounded_attempts()
     let t0 = std::time::Instant::now();
     let d = descriptor(&t);
     match generate(&d, 3, 0) {
-        Err(GenerateError::Unmet {
-            key,
-            attempts,
-            count,
-            ..
-        }) => {
-            assert_eq!(key, "elevation.peak_grade_pct");
-            assert_eq!(attempts, MAX_ATTEMPTS);
-            assert!(count > 0);
+        Err(GenerateError::Unmet(u)) => {
+            assert_eq!(u.key, "elevation.peak_grade_pct");
+            assert_eq!(u.attempts, PROFILE_DRAWS);
+            assert!(u.count > 0);
         }
         other => panic!("expected Unmet, got {other:?}"),
     }
     let s = gen_error(&t);
     assert!(
-        s.contains("elevation.peak_grade_pct") && s.contains(&format!("{MAX_ATTEMPTS} attempts")),
+        s.contains("elevation.peak_grade_pct") && s.contains(&format!("{PROFILE_DRAWS} attempts")),
         "{s}"
     );
     // Twelve turns of 150-249 m radius and 90-120 degrees (four of them against the loop's
@@ -299,7 +295,10 @@ fn a_descriptor_no_course_can_meet_names_the_constraint_after_bounded_attempts()
         ),
     ]);
     let s = gen_error(&t);
-    assert!(s.contains("key `length_m`"), "{s}");
+    assert!(
+        s.contains("key `length_m`") && s.contains(&format!("{MAX_ATTEMPTS} attempts")),
+        "{s}"
+    );
     // Bounded: both unmeetable descriptors are refused quickly.
     assert!(t0.elapsed().as_secs() < 120, "{:?}", t0.elapsed());
 }

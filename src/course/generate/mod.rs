@@ -21,6 +21,7 @@ pub mod profile;
 pub mod write;
 
 pub use descriptor::{Descriptor, Dist, Quantity};
+pub use profile::PROFILE_DRAWS;
 
 use std::collections::BTreeMap;
 
@@ -60,29 +61,8 @@ pub enum GenerateError {
     #[error(transparent)]
     Spec(#[from] SpecError),
     /// No attempt gave a course meeting the descriptor.
-    #[error(
-        "{file}: key `{key}`: no closed, non-self-intersecting course meeting the descriptor \
-         was found in {attempts} attempts (seed {seed}, course {index}); `{key}` failed in \
-         {count} of them: {reason}{others}"
-    )]
-    Unmet {
-        /// Descriptor file.
-        file: String,
-        /// The key that failed most.
-        key: String,
-        /// Attempts made.
-        attempts: usize,
-        /// Attempts that failed on `key`.
-        count: usize,
-        /// The last reason given for `key`.
-        reason: String,
-        /// The other keys that failed, with their counts (may be empty).
-        others: String,
-        /// Seed.
-        seed: u64,
-        /// Course index.
-        index: u64,
-    },
+    #[error("{0}")]
+    Unmet(Box<Unmet>),
     /// A generated course did not load (a fault of the generator, not of the descriptor).
     #[error("{file}: generated course {index} (seed {seed}) does not load: {source}")]
     Course {
@@ -93,8 +73,34 @@ pub enum GenerateError {
         /// Course index.
         index: u64,
         /// The loader's error.
-        source: CourseError,
+        source: Box<CourseError>,
     },
+}
+
+/// Why no course met a descriptor.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error(
+    "{file}: key `{key}`: no closed, non-self-intersecting course meeting the descriptor was \
+     found in {attempts} attempts (seed {seed}, course {index}); `{key}` failed in {count} of \
+     them: {reason}{others}"
+)]
+pub struct Unmet {
+    /// Descriptor file.
+    pub file: String,
+    /// The key that failed most.
+    pub key: String,
+    /// Attempts made.
+    pub attempts: usize,
+    /// Attempts that failed on `key`.
+    pub count: usize,
+    /// The last reason given for `key`.
+    pub reason: String,
+    /// The other keys that failed, with their counts (may be empty).
+    pub others: String,
+    /// Seed.
+    pub seed: u64,
+    /// Course index.
+    pub index: u64,
 }
 
 /// A generated course.
@@ -165,7 +171,7 @@ fn attempt(
                 file: d.file.clone(),
                 seed,
                 index,
-                source: e,
+                source: Box::new(e),
             })
         }
     };
@@ -223,7 +229,7 @@ pub fn generate(d: &Descriptor, seed: u64, index: u64) -> Result<Generated, Gene
     let prof = match profile::draw_profile(d, &mut rng, length_m) {
         Ok((p, _)) => p,
         Err((m, count)) => {
-            return Err(GenerateError::Unmet {
+            return Err(GenerateError::Unmet(Box::new(Unmet {
                 file: d.file.clone(),
                 key: m.key,
                 attempts: profile::PROFILE_DRAWS,
@@ -232,7 +238,7 @@ pub fn generate(d: &Descriptor, seed: u64, index: u64) -> Result<Generated, Gene
                 others: String::new(),
                 seed,
                 index,
-            })
+            })))
         }
     };
     let mut tally: BTreeMap<String, (usize, String)> = BTreeMap::new();
@@ -265,7 +271,7 @@ pub fn generate(d: &Descriptor, seed: u64, index: u64) -> Result<Generated, Gene
     } else {
         format!("; also {}", others.join(", "))
     };
-    Err(GenerateError::Unmet {
+    Err(GenerateError::Unmet(Box::new(Unmet {
         file: d.file.clone(),
         key,
         attempts: MAX_ATTEMPTS,
@@ -274,7 +280,7 @@ pub fn generate(d: &Descriptor, seed: u64, index: u64) -> Result<Generated, Gene
         others,
         seed,
         index,
-    })
+    })))
 }
 
 /// Parses the descriptor in `text` (from `file`) and generates courses `0..count` of `seed`.
