@@ -177,3 +177,29 @@ def test_dask_local_cluster_equals_the_command(cli_ensemble, banded):
     assert report["timing"]["threads"] == 2
     assert len(ran) == report["timing"]["shards"], stream.data
     assert len(workers) == 2, workers
+
+
+def test_ensemble_releases_the_gil():
+    import threading
+    import time
+
+    done = threading.Event()
+    result = {}
+
+    def run():
+        result["report"] = tracksim.ensemble(samples=2, speeds=(15.0,), threads=1)
+        done.set()
+
+    t = threading.Thread(target=run)
+    t0 = time.perf_counter()
+    t.start()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    t.join()
+    wall = time.perf_counter() - t0
+    # Holding the GIL for the whole run would leave this loop one or two ticks.
+    assert result["report"]["succeeded"] == 2
+    assert wall > 0.05
+    assert ticks > 20, f"{ticks} ticks in {wall:.2f} s"
