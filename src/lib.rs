@@ -37,10 +37,14 @@ pub mod calib;
 #[cfg(feature = "rerun")]
 pub mod cli;
 pub mod course;
+// The interactive driver and the jobs record through the Rerun recorder and take the CLI's
+// vehicle source: they build with the `rerun` feature, as the command line does.
+#[cfg(feature = "rerun")]
 pub mod drive;
 pub mod ensemble;
 pub mod files;
 pub mod inputs;
+#[cfg(feature = "rerun")]
 pub mod jobs;
 pub mod parallel;
 pub mod plot;

@@ -66,6 +66,7 @@ pub fn ensemble(
         method,
         course: course.to_string(),
         direction: parse_direction(direction)?,
+        course_descriptor: None,
         vary,
         targets_kph: speeds_kph,
         shard,

@@ -87,6 +87,11 @@ pub struct RunArgs {
     /// The course (segment TOML: a built-in name or a .toml file).
     #[command(flatten)]
     pub course: CourseArgs,
+    /// A course descriptor (e.g. courses/munson-like.toml): each sample drives its own course
+    /// generated from it (seed --seed, stream the sample index, so shards give the same
+    /// courses), instead of --course.
+    #[arg(long, value_name = "FILE", conflicts_with = "course")]
+    pub course_descriptor: Option<PathBuf>,
     /// Which groups of bands vary, comma-separated: vehicle, course, curvature.
     #[arg(
         long,
@@ -138,6 +143,7 @@ fn run_ensemble(vehicle: &VehicleSource, a: &RunArgs) -> anyhow::Result<()> {
         method: a.method.into(),
         course: a.course.course.clone(),
         direction: direction(a.course.direction),
+        course_descriptor: a.course_descriptor.clone(),
         vary: a.vary.clone(),
         targets_kph: a.speeds.0.clone(),
         shard: a.shard.unwrap_or(Shard::WHOLE),

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::design;
 use crate::bands::apply::{apply, Assignment};
 use crate::bands::list::{FileText, Group, Listed};
+use crate::course::generate::{generate, Descriptor};
 use crate::course::{Course, Direction};
 use crate::quasi::{quasi_table, QuasiModel, Start};
 use crate::vehicle::model::Vehicle;
@@ -26,6 +27,10 @@ pub struct Setup {
     pub targets_kph: Vec<f64>,
     /// The design's seed.
     pub seed: u32,
+    /// When set, each sample's course is generated from this descriptor (seed: the design's
+    /// seed, stream: the sample index, so a sample's course is the same in any shard) instead of
+    /// being read from `course`, which then holds the descriptor file.
+    pub descriptor: Option<Descriptor>,
 }
 
 /// One target's quasi-dynamic results in one sample.
@@ -92,8 +97,12 @@ pub fn texts(setup: &Setup, values: &[f64]) -> Result<(String, String), String> 
         &of(Group::Vehicle),
     )
     .map_err(|e| e.to_string())?;
-    let c = apply(&setup.course.name, &setup.course.text, &of(Group::Course))
-        .map_err(|e| e.to_string())?;
+    let c = match &setup.descriptor {
+        // The course is generated per sample (see [`sample`]).
+        Some(_) => String::new(),
+        None => apply(&setup.course.name, &setup.course.text, &of(Group::Course))
+            .map_err(|e| e.to_string())?,
+    };
     Ok((v, c))
 }
 
@@ -129,7 +138,17 @@ pub fn run_quasi(setup: &Setup, vehicle: &str, course: &str) -> Result<Vec<Targe
 pub fn sample(setup: &Setup, index: usize) -> SampleResult {
     let t = std::time::Instant::now();
     let values = values(setup, index);
-    let outcome = texts(setup, &values).and_then(|(v, c)| run_quasi(setup, &v, &c));
+    let outcome = texts(setup, &values).and_then(|(v, c)| {
+        let c = match &setup.descriptor {
+            Some(d) => {
+                generate(d, u64::from(setup.seed), index as u64)
+                    .map_err(|e| e.to_string())?
+                    .text
+            }
+            None => c,
+        };
+        run_quasi(setup, &v, &c)
+    });
     let (targets, error) = match outcome {
         Ok(t) => (t, None),
         Err(e) => (Vec::new(), Some(e)),

@@ -7,7 +7,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::bands::input_files;
-use crate::bands::list::{Group, Listed};
+use crate::bands::list::{FileText, Group, Listed};
 use crate::cli::VehicleSource;
 use crate::course::Direction;
 use crate::ensemble::design;
@@ -66,6 +66,9 @@ pub struct EnsembleOptions {
     pub course: String,
     /// Direction round the loop (`None`: the course file's own).
     pub direction: Option<Direction>,
+    /// A course descriptor: each sample drives a course generated from it (seed: `seed`,
+    /// stream: the sample index) instead of `course`.
+    pub course_descriptor: Option<std::path::PathBuf>,
     /// Groups of bands that vary (of [`GROUPS`]).
     pub vary: Vec<String>,
     /// Target speeds, km/h.
@@ -88,6 +91,7 @@ impl EnsembleOptions {
             method: Method::Quasi,
             course: "munson".into(),
             direction: None,
+            course_descriptor: None,
             vary: vec!["vehicle".into(), "course".into()],
             targets_kph,
             shard: Shard::WHOLE,
@@ -207,7 +211,21 @@ pub fn run(vehicle: &VehicleSource, opts: &EnsembleOptions) -> anyhow::Result<En
     let vary = opts.check()?;
     crate::jobs::inputs::check_speeds(&opts.targets_kph)
         .map_err(|e| anyhow::anyhow!("--speeds: {e}"))?;
-    let files = input_files(vehicle, &opts.course, None)?;
+    let mut files = input_files(vehicle, &opts.course, None)?;
+    let mut descriptor = None;
+    if let Some(p) = &opts.course_descriptor {
+        let name = p.display().to_string();
+        let text = std::fs::read_to_string(p)
+            .map_err(|e| anyhow::anyhow!("{name}: cannot read the course descriptor: {e}"))?;
+        descriptor = Some(crate::course::generate::Descriptor::parse(&name, &text)?);
+        // The courses come from the descriptor: no course file, so no course-file bands.
+        files.retain(|f| f.group != Group::Course);
+        files.push(FileText {
+            group: Group::Course,
+            name,
+            text,
+        });
+    }
     let course = files
         .iter()
         .find(|f| f.group == Group::Course)
@@ -218,7 +236,16 @@ pub fn run(vehicle: &VehicleSource, opts: &EnsembleOptions) -> anyhow::Result<En
                 opts.course
             )
         })?;
-    let parameters: Vec<Listed> = crate::bands::list::list(&files)?
+    let course_name = match &descriptor {
+        Some(d) => format!("courses generated from {} ({})", d.file, d.name),
+        None => course.name.clone(),
+    };
+    let band_files: Vec<FileText> = files
+        .iter()
+        .filter(|f| !(descriptor.is_some() && f.group == Group::Course))
+        .cloned()
+        .collect();
+    let parameters: Vec<Listed> = crate::bands::list::list(&band_files)?
         .into_iter()
         .filter(|l| match l.group {
             Group::Vehicle => vary.iter().any(|v| v == "vehicle"),
@@ -234,6 +261,7 @@ pub fn run(vehicle: &VehicleSource, opts: &EnsembleOptions) -> anyhow::Result<En
         parameters,
         targets_kph: opts.targets_kph.clone(),
         seed: opts.seed,
+        descriptor,
     };
     let header = Header {
         format: FORMAT.to_string(),
@@ -294,7 +322,7 @@ pub fn run(vehicle: &VehicleSource, opts: &EnsembleOptions) -> anyhow::Result<En
     Ok(EnsembleRun {
         file,
         timing,
-        course_name: course.name,
+        course_name,
     })
 }
 
