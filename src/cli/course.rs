@@ -38,8 +38,8 @@ pub struct GenerateArgs {
     /// Seed of the random draws (any whole number 0 to 2^64 - 1).
     #[arg(long, value_name = "S")]
     pub seed: u64,
-    /// Number of courses, at least 1: course-0.toml to course-(N-1).toml.
-    #[arg(long, default_value_t = 1, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    /// Number of courses, 1 to 10000: course-0.toml to course-(N-1).toml.
+    #[arg(long, default_value_t = 1, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=10_000))]
     pub count: u64,
     /// Folder to write the courses to (created if missing; files of the same names are
     /// replaced, only once every course has been generated).
@@ -124,16 +124,25 @@ fn run_generate(a: &GenerateArgs) -> anyhow::Result<()> {
     let d = Descriptor::parse(&file, &text)?;
     let threads = crate::parallel::threads_or_default(a.threads);
     let n = usize::try_from(a.count).context("--count is too large for this machine")?;
-    let made = crate::parallel::map(n, threads, |i| generate(&d, a.seed, i as u64));
-    let made: Vec<Generated> = made.into_iter().collect::<Result<_, _>>()?;
+    // Each course keeps only its text and its row (not its samples) until all are made.
+    let made = crate::parallel::map(n, threads, |i| {
+        generate(&d, a.seed, i as u64).map(|g| {
+            let path = a.out.join(g.file_name());
+            (
+                path.clone(),
+                g.text.clone(),
+                row(&d, &g, path.display().to_string()),
+            )
+        })
+    });
+    let made: Vec<(PathBuf, String, CourseRow)> = made.into_iter().collect::<Result<_, _>>()?;
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("{}: cannot create the output folder", a.out.display()))?;
     let mut rows = Vec::with_capacity(made.len());
-    for g in &made {
-        let path = a.out.join(g.file_name());
-        crate::files::write_replacing(&path, g.text.as_bytes())
+    for (path, text, r) in made {
+        crate::files::write_replacing(&path, text.as_bytes())
             .with_context(|| format!("{}: cannot write the course", path.display()))?;
-        rows.push(row(&d, g, path.display().to_string()));
+        rows.push(r);
     }
     let report = GenerateReport {
         descriptor: file,
