@@ -22,7 +22,7 @@ pub mod scripted;
 pub use follower::{FollowerParams, PathFollower};
 pub use interactive::{InteractiveDriver, InteractiveParams, KeySteps, RampRates};
 pub use observation::{Controls, Observation, Pose};
-pub use path::{PathPoint, PathPreview, Projection};
+pub use path::{PathPoint, PathPreview, ProjectedPath, Projection};
 pub use pid::{Pid, PidGains, TuningRule};
 pub use replay::{Replay, ReplayError, ReplayTable, REPLAY_COLUMNS};
 pub use scripted::{ManeuverPlan, Phase, ScriptedManeuver};

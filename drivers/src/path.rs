@@ -59,6 +59,66 @@ pub trait PathPreview: Sync {
     ) -> Projection;
 }
 
+/// A path together with the projection of one pose, already computed: a runner that projects
+/// the vehicle's pose for its own bookkeeping hands this to the driver, and a driver projecting
+/// the same pose gets that answer without a second search. Any other query goes to the path.
+pub struct ProjectedPath<'a> {
+    path: &'a dyn PathPreview,
+    pose: (f64, f64, f64),
+    projection: Projection,
+}
+
+impl<'a> ProjectedPath<'a> {
+    /// `path`, with `projection` the projection of the pose `(x_m, y_m, heading_rad)`.
+    pub fn new(
+        path: &'a dyn PathPreview,
+        x_m: f64,
+        y_m: f64,
+        heading_rad: f64,
+        projection: Projection,
+    ) -> Self {
+        Self {
+            path,
+            pose: (x_m, y_m, heading_rad),
+            projection,
+        }
+    }
+}
+
+impl PathPreview for ProjectedPath<'_> {
+    fn length_m(&self) -> f64 {
+        self.path.length_m()
+    }
+
+    fn is_closed(&self) -> bool {
+        self.path.is_closed()
+    }
+
+    fn point_at(&self, station_m: f64) -> PathPoint {
+        self.path.point_at(station_m)
+    }
+
+    /// The stored projection when the pose is the stored one, bit for bit (the hint then only
+    /// said where to start the search that was already made); otherwise the path's own.
+    fn project(
+        &self,
+        x_m: f64,
+        y_m: f64,
+        heading_rad: f64,
+        hint_station_m: Option<f64>,
+    ) -> Projection {
+        let (x, y, h) = self.pose;
+        if x.to_bits() == x_m.to_bits()
+            && y.to_bits() == y_m.to_bits()
+            && h.to_bits() == heading_rad.to_bits()
+        {
+            self.projection
+        } else {
+            self.path.project(x_m, y_m, heading_rad, hint_station_m)
+        }
+    }
+}
+
 /// Wraps an angle to (-pi, pi].
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {

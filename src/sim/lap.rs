@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use drivers::{Driver, DriverTelemetry, PathFollower, PathPreview, PidGains, Pose};
+use drivers::{Driver, DriverTelemetry, PathFollower, PathPreview, PidGains, Pose, ProjectedPath};
 use serde::Serialize;
 
 use super::audit::EnergyAudit;
@@ -430,7 +430,9 @@ pub fn run_lap_with<D: Driver + ?Sized>(
             grade: Grade::from_fraction(proj.point.grade),
             surface,
         };
-        let obs = sim.observation(Some(course as &dyn PathPreview));
+        // The driver's own projection of this pose is the one just made (no second search).
+        let preview = ProjectedPath::new(course, pose.x_m, pose.y_m, pose.heading_rad, proj);
+        let obs = sim.observation(Some(&preview as &dyn PathPreview));
         controls = driver.act(&obs, driver_every as f64 * opts.dt_s);
         if measuring.is_some() {
             pedals.update(controls.clamped());
