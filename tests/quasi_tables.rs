@@ -43,7 +43,8 @@ fn dynamic_fuel_lph(v: &Vehicle, kph: f64, grade: f64) -> (f64, f64) {
             c.throttle = pid.update(kph_to_mps(kph), sim.observation(None).speed_mps, 5.0 * dt);
         }
         k += 1;
-        let s = sim.step(c, ground).unwrap();
+        sim.step(c, ground).unwrap();
+        let s = sim.signals();
         if sim.state.t > 75.0 {
             fuel += s.fuel_kgps * lph;
             speed += s.speed_mps * 3.6;

@@ -379,8 +379,8 @@ pub fn run_lap_with<D: Driver + ?Sized>(
         if !k.is_multiple_of(driver_every) {
             // Between driver updates only the plant advances; the runner's bookkeeping (station,
             // grade, cross-track statistics) runs at the driver rate too.
-            let sig = sim.step(controls, ground)?;
-            hook(&sim, &sig, &tel);
+            sim.step(controls, ground)?;
+            hook(&sim, sim.signals(), &tel);
             k += 1;
             continue;
         }
@@ -438,8 +438,8 @@ pub fn run_lap_with<D: Driver + ?Sized>(
             pedals.update(controls.clamped());
         }
         tel = driver.telemetry();
-        let sig = sim.step(controls, ground)?;
-        hook(&sim, &sig, &tel);
+        sim.step(controls, ground)?;
+        hook(&sim, sim.signals(), &tel);
         k += 1;
     }
     let Some((t0, y0, ke0)) = measuring else {

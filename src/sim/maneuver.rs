@@ -230,11 +230,12 @@ pub fn run_maneuver(
             let obs = sim.observation(None);
             controls = driver.act(&obs, driver_every as f64 * opts.dt_s);
         }
-        let sig = sim.step(controls, ground)?;
+        sim.step(controls, ground)?;
+        let sig = sim.signals();
         if sig.adhesion_exceeded {
             adhesion += 1;
         }
-        hook(&sim, &sig, &driver.telemetry());
+        hook(&sim, sig, &driver.telemetry());
         if k.is_multiple_of(sample_every) {
             fuel_at.push((sim.state.t, sim.state.y[idx::FUEL]));
         }

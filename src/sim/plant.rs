@@ -30,7 +30,7 @@ use super::state::{idx, PlantState, N_STATES};
 pub const REVERSAL_SMOOTHING: f64 = 0.5;
 
 /// Every signal of one step (SI), for recording and audits.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepSignals {
     /// Throttle, brake, yoke as applied.
     pub controls: Controls,
@@ -143,7 +143,8 @@ impl<'v> Plant<'v> {
         ground: Ground,
         dt: f64,
         deriv: &mut [f64; N_STATES],
-    ) -> Option<StepSignals> {
+        signals: &mut StepSignals,
+    ) -> Option<()> {
         let v = self.vehicle;
         let controls = controls.clamped();
         let w = x.y[idx::ENGINE];
@@ -260,7 +261,9 @@ impl<'v> Plant<'v> {
             &turn,
             ground.surface.mu_adhesion,
         );
-        Some(StepSignals {
+        // Written in place: the struct is ~700 bytes, and returning it by value cost two copies
+        // per step.
+        *signals = StepSignals {
             controls,
             fuel_throttle,
             range: out.range,
@@ -294,7 +297,8 @@ impl<'v> Plant<'v> {
             yaw_rate_radps: yaw_rate,
             lateral_mps: lateral,
             solution: sol,
-        })
+        };
+        Some(())
     }
 
     /// Kinetic energy of the whole vehicle at engine speed `w` with sprocket ratios `ratio`:

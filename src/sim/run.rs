@@ -108,6 +108,8 @@ pub struct Simulation<'v> {
     motion: Motion,
     deriv: [f64; N_STATES],
     fuel_response: FuelResponse,
+    /// Every signal of the last step (all zero before the first), written in place each step.
+    signals: StepSignals,
 }
 
 impl<'v> Simulation<'v> {
@@ -122,6 +124,7 @@ impl<'v> Simulation<'v> {
             motion: Motion::default(),
             deriv: [0.0; N_STATES],
             fuel_response: FuelResponse::new(&vehicle.engine_response, dt_s),
+            signals: StepSignals::default(),
         }
     }
 
@@ -154,12 +157,17 @@ impl<'v> Simulation<'v> {
         }
     }
 
-    /// Advances one step with `controls` on `ground`. Allocation-free.
+    /// Every signal of the last step (all zero before the first).
+    pub fn signals(&self) -> &StepSignals {
+        &self.signals
+    }
+
+    /// Advances one step with `controls` on `ground` and returns its signals (also kept as
+    /// [`Simulation::signals`]). Allocation-free and copy-free.
     #[inline]
-    pub fn step(&mut self, controls: Controls, ground: Ground) -> Result<StepSignals, SimError> {
+    pub fn step(&mut self, controls: Controls, ground: Ground) -> Result<&StepSignals, SimError> {
         let t = self.state.t;
-        let sig = self
-            .plant
+        self.plant
             .evaluate(
                 &self.state,
                 &mut self.controller,
@@ -168,6 +176,7 @@ impl<'v> Simulation<'v> {
                 ground,
                 self.dt_s,
                 &mut self.deriv,
+                &mut self.signals,
             )
             .ok_or(SimError::Transmission {
                 t_s: t,
@@ -187,6 +196,7 @@ impl<'v> Simulation<'v> {
         }
         self.ab.step(&mut self.state.y, &self.deriv, self.dt_s);
         self.state.t += self.dt_s;
+        let sig = &self.signals;
         self.state.loss_torque_nm = sig.op.input_torque_nm - sig.op.ideal.input_nm;
         let w = self.state.y[idx::ENGINE];
         if !w.is_finite() {
@@ -208,7 +218,7 @@ impl<'v> Simulation<'v> {
             yaw_rate_radps: sig.yaw_rate_radps,
             accel_mps2: sig.solution.accel_mps2,
         };
-        Ok(sig)
+        Ok(&self.signals)
     }
 
     /// Kinetic energy now (engine, sprockets, hull), J.

@@ -173,7 +173,7 @@ impl TurnInput {
 }
 
 /// Everything one turning-resistance evaluation gives.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TurnResistance {
     /// Turn radius `|V|/|Ω|`, m: 0 in a pivot, infinite running straight.
     pub radius_m: f64,
