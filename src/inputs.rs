@@ -24,17 +24,21 @@ pub enum InputKind {
     /// A course descriptor (`tracksim course generate F.toml`): parsed, checked, and its
     /// course 0 of seed 0 generated and loaded.
     CourseDescriptor,
+    /// An ensemble samples file (`tracksim ensemble --shard I/N --out F`, read by `ensemble
+    /// merge F...`).
+    EnsembleSamples,
 }
 
 impl InputKind {
     /// Every kind.
-    pub const ALL: [InputKind; 6] = [
+    pub const ALL: [InputKind; 7] = [
         InputKind::CourseCsv,
         InputKind::CourseGpx,
         InputKind::CourseToml,
         InputKind::Vehicle,
         InputKind::Driver,
         InputKind::CourseDescriptor,
+        InputKind::EnsembleSamples,
     ];
 
     /// The kind's short name (the fuzz target's and the corpus folder's name).
@@ -46,6 +50,7 @@ impl InputKind {
             InputKind::Vehicle => "vehicle_toml",
             InputKind::Driver => "driver_toml",
             InputKind::CourseDescriptor => "course_descriptor",
+            InputKind::EnsembleSamples => "ensemble_samples",
         }
     }
 
@@ -58,6 +63,7 @@ impl InputKind {
             InputKind::Vehicle => "vehicle.toml",
             InputKind::Driver => "driver.toml",
             InputKind::CourseDescriptor => "descriptor.toml",
+            InputKind::EnsembleSamples => "shard.json",
         }
     }
 
@@ -81,6 +87,11 @@ impl InputKind {
             }
             InputKind::CourseDescriptor => {
                 return crate::course::generate::generate_all(file, text, 0, 1)
+                    .map(drop)
+                    .map_err(|e| e.to_string())
+            }
+            InputKind::EnsembleSamples => {
+                return crate::ensemble::samples_file::parse(file, text)
                     .map(drop)
                     .map_err(|e| e.to_string())
             }
