@@ -27,7 +27,11 @@ fn bench(c: &mut Criterion) {
         sim.step(drive, ground).unwrap();
     }
     c.bench_function("sim_step_turning", |b| {
-        b.iter(|| sim.step(black_box(drive), black_box(ground)).unwrap().fuel_kgps)
+        b.iter(|| {
+            sim.step(black_box(drive), black_box(ground))
+                .unwrap()
+                .fuel_kgps
+        })
     });
 }
 
