@@ -83,8 +83,15 @@ fn bands_are_listed_and_every_command_reads_the_files_as_before() {
         &c,
         "--json",
     ]));
-    let p = b["parameters"].as_array().unwrap();
+    // the test bands of the vehicle and course (the embedded driver file has its own)
+    let p: Vec<&Value> = b["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|x| x["group"] != "driver")
+        .collect();
     assert_eq!(p.len(), 3, "{b}");
+    assert!(b["parameters"].as_array().unwrap().len() > 3);
     let mu = p
         .iter()
         .find(|x| x["key"] == "surfaces.secondary_road.mu_lateral")

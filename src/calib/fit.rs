@@ -92,6 +92,11 @@ impl<'a> Model<'a> {
         }
     }
 
+    /// The published rows the model is compared with.
+    pub fn paper(&self) -> &'a [PaperRow] {
+        self.paper
+    }
+
     /// The inputs' current values of the parameters (the fit itself starts from the estimate
     /// set, [`super::prior::Prior`]).
     pub fn current(&self) -> Result<[f64; N_PARAMS], FitError> {

@@ -12,6 +12,7 @@
 
 pub mod diagnose;
 pub mod fit;
+pub mod interval;
 pub mod params;
 pub mod prior;
 

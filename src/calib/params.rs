@@ -27,6 +27,8 @@ pub struct Param {
     pub bounds: [f64; 2],
     /// What it is fitted against (written next to the value).
     pub against: &'static str,
+    /// Its source tag (`cal-...`, defined in docs/sources.md), cited by its band.
+    pub tag: &'static str,
 }
 
 /// The parameters, the fewest that the three groups of published figures need (the
@@ -39,6 +41,7 @@ pub const GRADE_SCALE: Param = Param {
     key: "calibration.grade_scale",
     bounds: [0.25, 8.0],
     against: "Table 1 W/O-steer average speeds, 15-50 km/h (the standing-start quasi lap)",
+    tag: "cal-grade-scale",
 };
 /// Turn radius scale of the course.
 pub const RADIUS_SCALE: Param = Param {
@@ -47,6 +50,7 @@ pub const RADIUS_SCALE: Param = Param {
     key: "calibration.radius_scale",
     bounds: [0.3, 3.0],
     against: "Table 1 with-steer average speeds, 15-50 km/h (only 45-50 km/h are turn-limited)",
+    tag: "cal-radius-scale",
 };
 /// Constant accessory load, W.
 pub const ACCESSORY_W: Param = Param {
@@ -55,6 +59,7 @@ pub const ACCESSORY_W: Param = Param {
     key: "engine.accessories.constant_power_w",
     bounds: [0.0, 60_000.0],
     against: "Table 1 W/O-steer fuel, 15-50 km/h, jointly with resistance.c_rr0_pct and c_rr_slope_pct_per_kph",
+    tag: "cal-accessory-load",
 };
 /// Speed-independent rolling (running-gear) resistance, %.
 pub const CRR0_PCT: Param = Param {
@@ -63,6 +68,7 @@ pub const CRR0_PCT: Param = Param {
     key: "resistance.c_rr0_pct",
     bounds: [1.0, 8.0],
     against: "Table 1 W/O-steer fuel, 15-50 km/h, jointly with engine.accessories.constant_power_w and c_rr_slope_pct_per_kph",
+    tag: "cal-crr0",
 };
 
 /// Speed-dependent rolling resistance, %/(km/h).
@@ -72,6 +78,7 @@ pub const CRR_SLOPE: Param = Param {
     key: "resistance.c_rr_slope_pct_per_kph",
     bounds: [0.0, 0.06],
     against: "Table 1 W/O-steer fuel, 15-50 km/h, jointly with the accessory load and c_rr0_pct",
+    tag: "cal-crr-slope",
 };
 
 /// All calibrated parameters in fit order: two course scales, then the fuel block.
@@ -193,10 +200,66 @@ impl Doc {
         }
         let last = parts[parts.len() - 1];
         table[last] = value(round_sig(x, SIGNIFICANT_DIGITS));
+        // The value's old band belonged to the old value (a fit interval, or an estimate band
+        // the new value may lie outside): it goes, and [`Doc::set_band`] writes the new one.
+        table.remove(&format!("{last}{}", crate::bands::syntax::BAND_SUFFIX));
         if let Some(c) = comment {
             if let Some(v) = table[last].as_value_mut() {
                 v.decor_mut().set_suffix(format!("   # {c}"));
             }
+        }
+        Ok(())
+    }
+
+    /// Writes the band of dotted `key` (`KEY_band = { low, high, distribution, source }` right
+    /// after the value, ends rounded to [`SIGNIFICANT_DIGITS`] + 1 digits). The key must exist.
+    pub fn set_band(
+        &mut self,
+        key: &str,
+        band: &crate::bands::Parameter,
+    ) -> Result<(), ParamError> {
+        let parts: Vec<&str> = key.split('.').collect();
+        let not_a_number = || ParamError::NotANumber {
+            file: self.file.clone(),
+            key: key.to_string(),
+        };
+        let mut table: &mut Table = self.doc.as_table_mut();
+        for part in &parts[..parts.len() - 1] {
+            table = table
+                .get_mut(part)
+                .and_then(Item::as_table_mut)
+                .ok_or_else(not_a_number)?;
+        }
+        let last = parts[parts.len() - 1];
+        if !table.contains_key(last) {
+            return Err(not_a_number());
+        }
+        let mut t = toml_edit::InlineTable::new();
+        let digits = SIGNIFICANT_DIGITS + 1;
+        t.insert("name", band.name.clone().into());
+        t.insert("low", round_sig(band.low, digits).into());
+        t.insert("high", round_sig(band.high, digits).into());
+        let d = serde_json::to_value(band.distribution)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_else(|| "uniform".into());
+        t.insert("distribution", d.into());
+        t.insert("source", band.source.clone().into());
+        let band_key = format!("{last}{}", crate::bands::syntax::BAND_SUFFIX);
+        // keep the band next to its value: re-insert every key after the value behind it
+        let after: Vec<(String, Item)> = {
+            let keys: Vec<String> = table.iter().map(|(k, _)| k.to_string()).collect();
+            let at = keys.iter().position(|k| k == last).unwrap_or(keys.len());
+            keys[at + 1..]
+                .iter()
+                .filter(|k| **k != band_key)
+                .filter_map(|k| table.remove(k).map(|i| (k.clone(), i)))
+                .collect()
+        };
+        table.remove(&band_key);
+        table.insert(&band_key, value(toml_edit::Value::InlineTable(t)));
+        for (k, i) in after {
+            table.insert(&k, i);
         }
         Ok(())
     }
@@ -283,6 +346,43 @@ mod tests {
             e.contains("v.toml") && e.contains("engine.accessories.constant_power_w"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_new_value_drops_its_old_band_and_set_band_writes_one_next_to_it() {
+        use crate::bands::{Applies, Distribution, Parameter};
+        let text = "[a]\nx = 1.0   # note\nx_band = { low = 0.9, high = 1.1, source = \"s\" }\ny = 2.0\n[b]\nz = 1\n";
+        let mut d = Doc::parse("t.toml", text).unwrap();
+        d.set("a.x", 5.0, Some("calibrated: test")).unwrap();
+        let out = d.text();
+        assert!(!out.contains("x_band"), "{out}");
+        // the file still loads (a kept band would put 5 outside [0.9, 1.1])
+        crate::bands::syntax::strip("t.toml", &out).unwrap();
+        let band = Parameter {
+            name: "ex".into(),
+            file: String::new(),
+            key: "a.x".into(),
+            nominal: 5.0,
+            low: 4.123456,
+            high: 5.9,
+            distribution: Distribution::Normal,
+            applies: Applies::Value,
+            source: "[@cal-grade-scale] fit".into(),
+        };
+        d.set_band("a.x", &band).unwrap();
+        let out = d.text();
+        let lines: Vec<&str> = out.lines().collect();
+        let at = lines.iter().position(|l| l.starts_with("x = 5.0")).unwrap();
+        assert!(lines[at + 1].starts_with("x_band = {"), "{out}");
+        assert!(lines[at + 2].starts_with("y = 2.0"), "{out}");
+        let p = crate::bands::syntax::parameters("t.toml", &out).unwrap();
+        assert_eq!(p.len(), 1);
+        assert_eq!(
+            (p[0].name.as_str(), p[0].low, p[0].high),
+            ("ex", 4.1235, 5.9)
+        );
+        assert_eq!(p[0].distribution, Distribution::Normal);
+        assert!(d.set_band("a.nope", &band).is_err());
     }
 
     #[test]

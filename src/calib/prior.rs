@@ -24,6 +24,28 @@ pub const PRIOR_FILE: &str = "calibration/prior.toml";
 struct Entry {
     value: f64,
     reasoning: String,
+    band: Option<EntryBand>,
+}
+
+/// An estimate band of a prior value: `band = { low, high, source }`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EntryBand {
+    low: f64,
+    high: f64,
+    source: String,
+}
+
+/// The estimate band a prior gives a parameter: what the calibrated value's band falls back to
+/// when the fit gives no interval (a parameter at a bound of the search, or unidentifiable).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PriorBand {
+    /// Lower end, in the unit of the parameter's file key.
+    pub low: f64,
+    /// Upper end.
+    pub high: f64,
+    /// Where the band comes from (a tag citation or `estimate: reasoning`).
+    pub source: String,
 }
 
 /// The estimate set: a value and its reasoning for every parameter of [`PARAMS`].
@@ -35,6 +57,8 @@ pub struct Prior {
     pub values: [f64; N_PARAMS],
     /// Why each value, in [`PARAMS`] order.
     pub reasoning: [String; N_PARAMS],
+    /// Each parameter's estimate band, where the file gives one.
+    pub bands: [Option<PriorBand>; N_PARAMS],
 }
 
 impl Prior {
@@ -56,6 +80,7 @@ impl Prior {
         }
         let mut values = [0.0; N_PARAMS];
         let mut reasoning: [String; N_PARAMS] = Default::default();
+        let mut bands: [Option<PriorBand>; N_PARAMS] = Default::default();
         for (i, p) in PARAMS.iter().enumerate() {
             let e = tables.get(p.name).ok_or_else(|| {
                 c.error(
@@ -73,11 +98,29 @@ impl Prior {
             }
             values[i] = e.value;
             reasoning[i] = e.reasoning.clone();
+            if let Some(b) = &e.band {
+                let bt = t.sub("band");
+                if !(b.low.is_finite() && b.high.is_finite() && b.low <= b.high) {
+                    return Err(bt.error(
+                        "low",
+                        format!("needs finite low <= high, found {} and {}", b.low, b.high),
+                    ));
+                }
+                if b.source.trim().is_empty() {
+                    return Err(bt.error("source", "must say where the band comes from"));
+                }
+                bands[i] = Some(PriorBand {
+                    low: b.low,
+                    high: b.high,
+                    source: b.source.clone(),
+                });
+            }
         }
         Ok(Self {
             file: file.to_string(),
             values,
             reasoning,
+            bands,
         })
     }
 

@@ -11,7 +11,10 @@ use super::tune::tuned_driver;
 use super::{print_json, VehicleSource};
 use crate::analysis::performance::max_speed_kph;
 use crate::calib::diagnose::{diagnose, Diagnosis, MARGINAL_MAX_TARGET_KPH};
+use crate::calib::interval::{intervals, Interval};
+use crate::calib::params::Doc;
 use crate::calib::params::{FileKind, Param, PARAMS};
+use crate::calib::prior::PriorBand;
 use crate::calib::{fit, summary, ErrorSummary, FitResult, Inputs, Model, Prior};
 use crate::course::builtin::MUNSON;
 use crate::quasi::paper::table1;
@@ -41,6 +44,11 @@ pub struct CalibrateArgs {
     /// all cores). Results do not depend on it.
     #[arg(long, value_name = "N", env = crate::parallel::THREADS_ENV, value_parser = crate::parallel::parse_threads)]
     pub threads: Option<usize>,
+    /// Skip the fit: compute the fit's 95 % intervals at the values the files hold now (the
+    /// optimum of an earlier fit) and write only the bands next to them (into --out, and with
+    /// --in-place over the inputs). About 11 quasi evaluations instead of the fit's ~340.
+    #[arg(long)]
+    pub intervals_only: bool,
     /// Print one JSON object instead of the report.
     #[arg(long)]
     pub json: bool,
@@ -56,6 +64,10 @@ struct CalibrationReport {
     evaluations: usize,
     wall_time_s: f64,
     rows: Vec<crate::quasi::QuasiRow>,
+    /// Each fitted value's 95 % interval from the fit's Jacobian and residuals.
+    intervals: Vec<Interval>,
+    /// The band written next to each calibrated value (`null` where there is none).
+    bands: Vec<Option<crate::bands::Parameter>>,
     written: Vec<String>,
 }
 
@@ -188,8 +200,11 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
     let mut model = Model::new(&inputs, &paper, threads);
     // Every key must read and take its calibrated value with its note before the fit starts,
     // so a file problem is found in a second, not after the fit.
-    model.current()?;
+    let current = model.current()?;
     model.texts(&prior.values, Some(&note))?;
+    if args.intervals_only {
+        return intervals_only(&mut model, &inputs, &dest, &prior, current, args.json);
+    }
     let bar = indicatif::ProgressBar::new_spinner();
     bar.set_message(
         "fitting grade and radius scales, accessory load and running-gear loss against Table 1",
@@ -198,7 +213,16 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
     let result = fit(&mut model, prior.values);
     bar.finish_and_clear();
     let result: FitResult = result?;
+    let ivs = intervals(&mut model, &result.fitted)?;
+    let bands: Vec<Option<crate::bands::Parameter>> = PARAMS
+        .iter()
+        .zip(&ivs)
+        .zip(&prior.bands)
+        .zip(&result.fitted)
+        .map(|(((p, iv), pb), &x)| band_of(p, iv, pb.as_ref(), x, &prior.file))
+        .collect();
     let (vt, ct) = model.texts(&result.fitted, Some(&note))?;
+    let (vt, ct) = with_bands(&inputs, &vt, &ct, &bands)?;
     let v = Vehicle::load(&inputs.vehicle.0, &vt)?;
     let paved = v.surface(SurfaceKind::DryPaved)?;
     let top = max_speed_kph(&v, 0.0, &paved);
@@ -221,6 +245,8 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
         evaluations: result.evaluations,
         wall_time_s: wall.elapsed().as_secs_f64(),
         rows: result.evaluation.rows.clone(),
+        intervals: ivs,
+        bands,
         written: written.clone(),
     };
     // The speed-loop gains depend on the resistances and the accessory load the fit changed:
@@ -257,6 +283,145 @@ pub fn run(vehicle: &VehicleSource, args: &CalibrateArgs) -> anyhow::Result<()> 
     print!("{md}");
     println!("written: {}, {}", rep.written.join(", "), rp.display());
     Ok(())
+}
+
+/// What `tracksim calibrate --intervals-only --json` prints.
+#[derive(Debug, serde::Serialize)]
+struct IntervalsReport {
+    intervals: Vec<Interval>,
+    bands: Vec<Option<crate::bands::Parameter>>,
+    evaluations: usize,
+    written: Vec<String>,
+}
+
+fn intervals_only(
+    model: &mut Model<'_>,
+    inputs: &Inputs,
+    dest: &Destinations,
+    prior: &Prior,
+    x: [f64; crate::calib::params::N_PARAMS],
+    json: bool,
+) -> anyhow::Result<()> {
+    let ivs = intervals(model, &x)?;
+    let bands: Vec<Option<crate::bands::Parameter>> = PARAMS
+        .iter()
+        .zip(&ivs)
+        .zip(&prior.bands)
+        .zip(&x)
+        .map(|(((p, iv), pb), &v)| band_of(p, iv, pb.as_ref(), v, &prior.file))
+        .collect();
+    let (vt, ct) = with_bands(inputs, &inputs.vehicle.1, &inputs.course.1, &bands)?;
+    Vehicle::load(&inputs.vehicle.0, &vt)?;
+    crate::course::Course::from_toml_str(&inputs.course.0, &ct)?;
+    let written = dest.write_out(&vt, &ct)?;
+    dest.write_in_place(&vt, &ct)?;
+    let rep = IntervalsReport {
+        bands,
+        intervals: ivs,
+        evaluations: model.evaluations,
+        written,
+    };
+    if json {
+        return print_json(&rep);
+    }
+    print!("{}", intervals_markdown(&rep.intervals, &rep.bands));
+    println!(
+        "{} model evaluations; written: {}",
+        rep.evaluations,
+        rep.written.join(", ")
+    );
+    Ok(())
+}
+
+/// The band of a calibrated value: the fit's 95 % interval as a normal band, or, where the fit
+/// gives none, the prior's estimate band (if it holds the fitted value), saying so.
+fn band_of(
+    p: &Param,
+    iv: &Interval,
+    prior_band: Option<&PriorBand>,
+    fitted: f64,
+    prior_file: &str,
+) -> Option<crate::bands::Parameter> {
+    use crate::bands::{Applies, Distribution, Parameter};
+    let make = |low: f64, high: f64, distribution, source: String| Parameter {
+        name: p.name.to_string(),
+        file: String::new(),
+        key: p.key.to_string(),
+        nominal: fitted,
+        low,
+        high,
+        distribution,
+        applies: Applies::Value,
+        source,
+    };
+    let x = crate::calib::params::round_sig(fitted, crate::calib::params::SIGNIFICANT_DIGITS);
+    match (iv.low, iv.high, &iv.degenerate) {
+        (Some(lo), Some(hi), None) if lo < x && x < hi => Some(make(
+            lo,
+            hi,
+            Distribution::Normal,
+            format!(
+                "{} the fit's 95 % interval: Jacobian of the {} residuals at the optimum, covariance s2 (J^T J)^-1, Student t at {} dof (tracksim calibrate)",
+                cite(p.tag),
+                column_name(iv.column),
+                iv.dof
+            ),
+        )),
+        _ => prior_band
+            .filter(|b| b.low <= x && x <= b.high)
+            .map(|b| {
+                make(
+                    b.low,
+                    b.high,
+                    Distribution::Uniform,
+                    format!(
+                        "{} no fit interval ({}); the estimate band of {prior_file}: {}",
+                        cite(p.tag),
+                        if iv.degenerate.as_deref().unwrap_or("").starts_with("at the search bound") {
+                            "the value is at a bound of the search"
+                        } else {
+                            "the residuals do not determine it"
+                        },
+                        b.source
+                    ),
+                )
+            }),
+    }
+}
+
+/// A tag citation, `[` `@` tag `]`.
+fn cite(tag: &str) -> String {
+    format!("[{}{tag}]", '@')
+}
+
+fn column_name(c: crate::calib::Column) -> &'static str {
+    use crate::calib::Column;
+    match c {
+        Column::NoSteerSpeed => "Table 1 W/O-steer speed",
+        Column::SteerSpeed => "Table 1 with-steer speed",
+        Column::NoSteerFuel => "Table 1 W/O-steer fuel",
+        Column::SteerFuel => "Table 1 with-steer fuel",
+    }
+}
+
+/// The calibrated vehicle and course texts with each value's band written after it.
+fn with_bands(
+    inputs: &Inputs,
+    vehicle: &str,
+    course: &str,
+    bands: &[Option<crate::bands::Parameter>],
+) -> anyhow::Result<(String, String)> {
+    let mut vd = Doc::parse(&inputs.vehicle.0, vehicle)?;
+    let mut cd = Doc::parse(&inputs.course.0, course)?;
+    for (p, b) in PARAMS.iter().zip(bands) {
+        if let Some(b) = b {
+            match p.file {
+                FileKind::Vehicle => vd.set_band(p.key, b)?,
+                FileKind::Course => cd.set_band(p.key, b)?,
+            }
+        }
+    }
+    Ok((vd.text(), cd.text()))
 }
 
 fn markdown(r: &CalibrationReport) -> String {
@@ -302,10 +467,47 @@ fn markdown(r: &CalibrationReport) -> String {
          {} model evaluations in {:.1} s.\n",
         e.no_steer_speed_max_pct, e.steer_speed_max_pct, e.no_steer_fuel_max_pct, e.steer_fuel_max_pct, e.steer_delta_max_points, r.top_speed_kph, r.evaluations, r.wall_time_s
     ));
+    s.push_str(&intervals_markdown(&r.intervals, &r.bands));
     s.push_str(&diagnosis_markdown(&r.diagnosis));
     s.push_str(
         "\nThe speed-loop gains were re-measured on the calibrated vehicle (relay tests, `pid-follower.toml` \
          in this folder): run the dynamic laps with `--driver` pointing at it.\n",
+    );
+    s
+}
+
+fn intervals_markdown(ivs: &[Interval], bands: &[Option<crate::bands::Parameter>]) -> String {
+    let mut s = String::from(
+        "\n## Intervals from the fit (src/calib/interval.rs)\n\n\
+         | parameter | fitted | residual sd | dof | std error | 95 % interval | band written |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.4}"));
+    for (iv, b) in ivs.iter().zip(bands) {
+        let interval = match (iv.low, iv.high) {
+            (Some(lo), Some(hi)) => format!("{lo:.4} .. {hi:.4}"),
+            _ => format!("none: {}", iv.degenerate.as_deref().unwrap_or("-")),
+        };
+        let band = match b {
+            Some(b) => format!("{:?} {:.4} .. {:.4}", b.distribution, b.low, b.high).to_lowercase(),
+            None => "none".into(),
+        };
+        s.push_str(&format!(
+            "| {} | {:.4} | {:.4} | {} | {} | {} | {} |\n",
+            iv.parameter,
+            iv.fitted,
+            iv.residual_sd,
+            iv.dof,
+            f(iv.std_error),
+            interval,
+            band
+        ));
+    }
+    s.push_str(
+        "\nThe residuals are each block's relative errors against its Table 1 column; the Jacobian \
+         is taken by central differences at the optimum. The interval is the fit's, not a \
+         physical range: the parameters of the fuel block are correlated, and each interval is \
+         its marginal.\n",
     );
     s
 }

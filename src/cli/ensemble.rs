@@ -9,6 +9,7 @@ use comfy_table::{presets::UTF8_FULL_CONDENSED, Table};
 use super::course_arg::{parse_speeds, CourseArgs, DirectionChoice, Speeds, TABLE1_SPEEDS};
 use super::{print_json, VehicleSource};
 use crate::course::Direction;
+use crate::ensemble::attribution::{paper_mean_delta_pct, Attribution};
 use crate::ensemble::samples_file::{SamplesFile, Shard};
 use crate::ensemble::stats::Band3;
 use crate::ensemble::summary::ranking;
@@ -116,6 +117,12 @@ pub struct RunArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+    /// Also find, for each suspect alone (course turning per lap, the K1(R) law, mu_lateral,
+    /// K0, beta and the bands the sensitivity ranks high), the value that makes the quasi
+    /// steering delta averaged over 15-35 km/h equal the paper's mean (root finding; about 15
+    /// quasi runs of 5 targets per suspect). Not with --shard.
+    #[arg(long)]
+    pub attribution: bool,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -152,6 +159,9 @@ fn run_ensemble(vehicle: &VehicleSource, a: &RunArgs) -> anyhow::Result<()> {
     };
     opts.check()?;
     let shard = opts.shard;
+    if shard != Shard::WHOLE && a.attribution {
+        anyhow::bail!("--attribution runs on a whole ensemble, not on a --shard");
+    }
     if shard != Shard::WHOLE && a.out.is_none() {
         anyhow::bail!("--shard {}/{} needs --out FILE", shard.index, shard.count);
     }
@@ -186,9 +196,15 @@ fn run_ensemble(vehicle: &VehicleSource, a: &RunArgs) -> anyhow::Result<()> {
         println!("{msg}");
         return Ok(());
     }
+    let attribution = if a.attribution {
+        Some(job::attribution(vehicle, &opts, &run.file)?)
+    } else {
+        None
+    };
     report(
         run.file,
         Some(timing),
+        attribution,
         a.plots.as_deref(),
         a.json,
         &run.course_name,
@@ -203,17 +219,26 @@ fn merge(m: &MergeArgs) -> anyhow::Result<()> {
     if let Some(out) = &m.out {
         job::write_samples(out, &merged)?;
     }
-    report(merged, None, m.plots.as_deref(), m.json, "merged shards")
+    report(
+        merged,
+        None,
+        None,
+        m.plots.as_deref(),
+        m.json,
+        "merged shards",
+    )
 }
 
 fn report(
     file: SamplesFile,
     timing: Option<Timing>,
+    attribution: Option<Vec<Attribution>>,
     plots: Option<&Path>,
     json: bool,
     course: &str,
 ) -> anyhow::Result<()> {
-    let rep = job::report(file, timing);
+    let mut rep = job::report(file, timing);
+    rep.attribution = attribution;
     if let Some(dir) = plots {
         crate::plot::ensemble::write_ensemble_plots(dir, &rep.rows, &rep.sensitivity)?;
     }
@@ -276,9 +301,15 @@ fn print_table(rep: &EnsembleReport, course: &str) {
     }
     println!("{t}");
     let rank = ranking(&rep.sensitivity, "steer_delta_pct", &[]);
-    println!("Steering delta, mean first-order index over the targets (largest first):");
+    println!(
+        "Steering delta, mean first-order index over the targets (largest first; noise floor {:.3}):",
+        rep.sensitivity_noise_floor.unwrap_or(f64::NAN)
+    );
     for (name, s) in rank.iter().take(8) {
         println!("  {s:>6.3}  {name}");
+    }
+    if let Some(att) = &rep.attribution {
+        print_attribution(att);
     }
     if !rep.failures.is_empty() {
         println!(
@@ -299,4 +330,35 @@ fn print_table(rep: &EnsembleReport, course: &str) {
             100.0 * tm.cpu_utilisation.unwrap_or(f64::NAN)
         );
     }
+}
+
+fn print_attribution(att: &[Attribution]) {
+    println!(
+        "Attribution: each suspect alone, the value that makes the mean steering delta at 15-35 \
+         km/h equal the paper's {:.2} %:",
+        paper_mean_delta_pct()
+    );
+    let mut t = Table::new();
+    t.load_preset(UTF8_FULL_CONDENSED);
+    t.set_header(vec![
+        "suspect",
+        "nominal",
+        "band",
+        "value matching paper",
+        "inside band",
+        "mean Δ % in search",
+    ]);
+    for a in att {
+        t.add_row(vec![
+            a.parameter.clone(),
+            format!("{:.4}", a.nominal),
+            format!("{:.4} .. {:.4}", a.band_low, a.band_high),
+            a.value_matching_paper
+                .map_or_else(|| "none".to_string(), |x| format!("{x:.4}")),
+            a.inside_band
+                .map_or_else(|| "-".to_string(), |b| if b { "yes" } else { "no" }.into()),
+            format!("{:.2} .. {:.2}", a.delta_range_pct[0], a.delta_range_pct[1]),
+        ]);
+    }
+    println!("{t}");
 }

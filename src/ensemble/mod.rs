@@ -3,6 +3,7 @@
 //!
 //! | file | what it holds |
 //! |---|---|
+//! | `attribution.rs` | the value of one suspect alone that meets the paper's mean steering delta at 15-35 km/h |
 //! | `design.rs` | the Owen-scrambled Sobol design (deterministic per seed and sample index) |
 //! | `evaluate.rs` | one sample: band numbers into the files, the quasi-dynamic laps at every target |
 //! | `stats.rs` | percentiles, and the percentile of a published figure |
@@ -10,6 +11,7 @@
 //! | `summary.rs` | the rows (P5-P50-P95 per target and the paper's percentiles) and the sensitivity list |
 //! | `samples_file.rs` | the samples file a run or shard writes, and merging shards |
 
+pub mod attribution;
 pub mod design;
 pub mod evaluate;
 pub mod samples_file;

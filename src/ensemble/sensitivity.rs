@@ -53,6 +53,18 @@ pub fn first_order(x: &[f64], y: &[f64]) -> f64 {
     between / n as f64 / var
 }
 
+/// The estimator's noise floor: the first-order index, on `y`, of a design coordinate no band
+/// uses (coordinate `dims` of the samples `indices` of the design with `seed`). The model cannot
+/// depend on it, so its index is the estimator's bias and scatter at this sample count; a band's
+/// index near it says nothing.
+pub fn noise_floor(seed: u32, dims: usize, indices: &[usize], y: &[f64]) -> f64 {
+    let x: Vec<f64> = indices
+        .iter()
+        .map(|&i| crate::ensemble::design::point(seed, i, dims + 1)[dims])
+        .collect();
+    first_order(&x, y)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,5 +113,9 @@ mod tests {
             "{s0} {s1}"
         );
         assert!(first_order(&x0, &vec![1.0; n]).is_nan());
+        // an unused coordinate explains next to nothing at this N
+        let idx: Vec<usize> = (0..n).collect();
+        let f = noise_floor(5, 2, &idx, &y);
+        assert!(f.abs() < 0.05, "{f}");
     }
 }

@@ -155,3 +155,30 @@ pub fn ranking(sens: &[SensitivityEntry], output: &str, targets: &[f64]) -> Vec<
     out.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
     out
 }
+
+/// The mean noise floor ([`super::sensitivity::noise_floor`]) of the steering delta over
+/// `targets` (all targets when empty): the index a band needs to clear to mean anything.
+pub fn delta_noise_floor(
+    seed: u32,
+    dims: usize,
+    targets_kph: &[f64],
+    results: &[SampleResult],
+    targets: &[f64],
+) -> Option<f64> {
+    let ok: Vec<&SampleResult> = results
+        .iter()
+        .filter(|r| r.error.is_none() && r.targets.len() == targets_kph.len())
+        .collect();
+    let idx: Vec<usize> = ok.iter().map(|r| r.index).collect();
+    let v: Vec<f64> = targets_kph
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| targets.is_empty() || targets.contains(t))
+        .map(|(k, _)| {
+            let y: Vec<f64> = ok.iter().map(|r| r.targets[k].steer_delta_pct).collect();
+            super::sensitivity::noise_floor(seed, dims, &idx, &y)
+        })
+        .filter(|x| x.is_finite())
+        .collect();
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}

@@ -10,11 +10,12 @@ use super::bands::input_files;
 use crate::bands::list::{FileText, Group, Listed};
 use crate::cli::VehicleSource;
 use crate::course::Direction;
+use crate::ensemble::attribution::{attribute, Attribution, TARGETS_KPH};
 use crate::ensemble::design;
 use crate::ensemble::evaluate::{sample, SampleResult, Setup};
 use crate::ensemble::samples_file::{self, digest, Header, SamplesFile, Shard, FORMAT};
 use crate::ensemble::sensitivity::SENSITIVITY_METHOD;
-use crate::ensemble::summary::{summarise, BandRow, SensitivityEntry};
+use crate::ensemble::summary::{delta_noise_floor, ranking, summarise, BandRow, SensitivityEntry};
 
 /// Which model the ensemble runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -162,8 +163,14 @@ pub struct EnsembleReport {
     pub sensitivity_method: &'static str,
     /// First-order index of each band on the steering delta and the with-steer fuel, per target.
     pub sensitivity: Vec<SensitivityEntry>,
+    /// The estimator's noise floor: the mean index, on the steering delta over the targets, of a
+    /// design coordinate no band uses (`null` with too few samples).
+    pub sensitivity_noise_floor: Option<f64>,
     /// Samples that could not be run.
     pub failures: Vec<Failure>,
+    /// Per suspect, the value that meets the paper's mean steering delta at 15-35 km/h
+    /// (`null` unless asked for, [`attribution`]).
+    pub attribution: Option<Vec<Attribution>>,
     /// Wall time (`null` for a merge).
     pub timing: Option<Timing>,
 }
@@ -340,6 +347,13 @@ pub fn report(file: SamplesFile, timing: Option<Timing>) -> EnsembleReport {
             })
         })
         .collect();
+    let floor = delta_noise_floor(
+        file.header.seed,
+        file.parameters.len(),
+        &file.header.targets_kph,
+        &file.results,
+        &[],
+    );
     EnsembleReport {
         succeeded: file.results.len() - failures.len(),
         header: file.header,
@@ -347,9 +361,53 @@ pub fn report(file: SamplesFile, timing: Option<Timing>) -> EnsembleReport {
         rows,
         sensitivity_method: SENSITIVITY_METHOD,
         sensitivity,
+        sensitivity_noise_floor: floor,
         failures,
+        attribution: None,
         timing,
     }
+}
+
+/// The attribution of the paper's mean steering delta at 15-35 km/h to single suspects
+/// ([`crate::ensemble::attribution`]) on the files of `opts`, with the extra suspects taken from
+/// the sensitivity of the whole run's samples `file`.
+pub fn attribution(
+    vehicle: &VehicleSource,
+    opts: &EnsembleOptions,
+    file: &SamplesFile,
+) -> anyhow::Result<Vec<Attribution>> {
+    let files = input_files(vehicle, &opts.course, None)?;
+    let course = files
+        .iter()
+        .find(|f| f.group == Group::Course)
+        .cloned()
+        .ok_or_else(|| {
+            anyhow::anyhow!(
+                "--course {}: attribution needs a segment-TOML course",
+                opts.course
+            )
+        })?;
+    let all = crate::bands::list::list(&files)?;
+    let setup = Setup {
+        vehicle: files[0].clone(),
+        course,
+        direction: opts.direction,
+        parameters: file.parameters.clone(),
+        targets_kph: opts.targets_kph.clone(),
+        seed: opts.seed,
+    };
+    let (_, sens) = summarise(&file.parameters, &file.header.targets_kph, &file.results);
+    let rank = ranking(&sens, "steer_delta_pct", &TARGETS_KPH);
+    let floor = delta_noise_floor(
+        file.header.seed,
+        file.parameters.len(),
+        &file.header.targets_kph,
+        &file.results,
+        &TARGETS_KPH,
+    )
+    .unwrap_or(0.0);
+    let threads = crate::parallel::threads_or_default(opts.threads);
+    Ok(attribute(&setup, &all, &rank, floor, threads))
 }
 
 /// A samples file's text (JSON), as `--out` writes it.

@@ -39,8 +39,10 @@ pub fn estimate_vehicle() -> tracksim::vehicle::model::Vehicle {
     let text = tracksim::calib::Prior::embedded()
         .estimate_text(FileKind::Vehicle, BRADLEY_M2A2_NAME, BRADLEY_M2A2_TOML)
         .expect("the estimates go into the vehicle file");
+    // the calibrated values' bands (fit intervals) go with them; every other line stays
+    let lines = |t: &str| t.lines().filter(|l| !l.contains("_band = {")).count();
     assert!(
-        text.lines().count() == BRADLEY_M2A2_TOML.lines().count() && !text.contains(TABLE1),
+        lines(&text) == lines(BRADLEY_M2A2_TOML) && !text.contains(TABLE1),
         "every calibrated value has a prior"
     );
     tracksim::vehicle::model::Vehicle::load("vehicles/bradley-m2a2.toml (estimates)", &text)
