@@ -98,7 +98,7 @@ pub fn std_errors(jac: &nalgebra::DMatrix<f64>, r: &[f64]) -> Option<(Vec<f64>, 
     let jtj = jac.transpose() * jac;
     let sv = jtj.clone().svd(false, false).singular_values;
     let (max, min) = (sv.max(), sv.min());
-    if !(max > 0.0) || min / max < SINGULAR_RCOND {
+    if max.is_nan() || max <= 0.0 || min / max < SINGULAR_RCOND {
         return None;
     }
     let inv = jtj.try_inverse()?;

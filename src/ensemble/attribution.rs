@@ -363,7 +363,7 @@ fn suspects(bands: &[Listed], ranking: &[(String, f64)], floor: f64) -> Vec<Susp
     }
     let mut extra = 0;
     for (n, s) in ranking {
-        if extra >= EXTRA_FROM_RANKING || !(*s > floor + RANKING_MARGIN) {
+        if extra >= EXTRA_FROM_RANKING || s.is_nan() || *s <= floor + RANKING_MARGIN {
             break;
         }
         if names.contains(n) {
