@@ -13,11 +13,13 @@ const OLD: &str = "an earlier run's good output\n";
 
 /// The embedded vehicle made 100 times heavier: it cannot pull away, so every run fails.
 fn stalling_vehicle(dir: &Path) -> PathBuf {
-    let text = tracksim::vehicle::BRADLEY_M2A2_TOML.replacen(
-        "mass_kg = 30100.0",
-        "mass_kg = 3010000.0",
-        1,
-    );
+    // the mass band goes too: 100 times the mass lies far outside it
+    let text: String = tracksim::vehicle::BRADLEY_M2A2_TOML
+        .replacen("mass_kg = 30100.0", "mass_kg = 3010000.0", 1)
+        .lines()
+        .filter(|l| !l.starts_with("mass_kg_band"))
+        .map(|l| format!("{l}\n"))
+        .collect();
     assert_ne!(
         text,
         tracksim::vehicle::BRADLEY_M2A2_TOML,
