@@ -376,6 +376,12 @@ pub fn attribution(
     opts: &EnsembleOptions,
     file: &SamplesFile,
 ) -> anyhow::Result<Vec<Attribution>> {
+    if opts.course_descriptor.is_some() {
+        anyhow::bail!(
+            "--attribution needs a course file (--course), not --course-descriptor: it varies \
+             one value of the files at a time"
+        );
+    }
     let files = input_files(vehicle, &opts.course, None)?;
     let course = files
         .iter()
@@ -395,6 +401,7 @@ pub fn attribution(
         parameters: file.parameters.clone(),
         targets_kph: opts.targets_kph.clone(),
         seed: opts.seed,
+        descriptor: None,
     };
     let (_, sens) = summarise(&file.parameters, &file.header.targets_kph, &file.results);
     let rank = ranking(&sens, "steer_delta_pct", &TARGETS_KPH);
