@@ -60,7 +60,7 @@ pub struct DriveArgs {
     pub input: InputChoice,
     /// Stream every signal live to a running Rerun viewer at this gRPC URL (default: the Rerun
     /// default, rerun+http://127.0.0.1:9876/proxy; start a viewer with `rerun`).
-    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = rerun::DEFAULT_CONNECT_URL)]
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = crate::record::DEFAULT_VIEWER_URL)]
     pub connect: Option<String>,
     /// Also (or instead) write the recording to this Rerun file (.rrd).
     #[arg(long, value_name = "FILE")]

@@ -29,7 +29,7 @@ pub struct LapArgs {
     pub rrd: Option<PathBuf>,
     /// Stream the same signals live to a running Rerun viewer at this gRPC URL (default: the
     /// Rerun default, rerun+http://127.0.0.1:9876/proxy; start a viewer with `rerun`).
-    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = rerun::DEFAULT_CONNECT_URL)]
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = crate::record::DEFAULT_VIEWER_URL)]
     pub connect: Option<String>,
     /// Write every signal as CSV (one row per recorded step, a header naming each signal with its
     /// unit) to this file instead of a Rerun recording.

@@ -19,16 +19,16 @@
 //! unbounded at both ends: the whole timeline of whichever recording is shown, on either
 //! timeline; axis not linked to other plots) and sends them together, activation last.
 
-use ::rerun::blueprint::components::{LinkAxis, PanelState, PlayState};
-use ::rerun::blueprint::{
+use re_sdk::blueprint::components::{LinkAxis, PanelState, PlayState};
+use re_sdk::blueprint::{
     Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Grid, Horizontal,
     SelectionPanel, Spatial2DView, Spatial3DView, Tabs, TextLogView, TimePanel, TimeSeriesView,
     Vertical, VisualizableArchetype, VisualizerComponentMapping,
 };
-use ::rerun::datatypes::TimeRange;
-use ::rerun::external::re_sdk_types::blueprint::archetypes::TimeAxis;
-use ::rerun::log::{Chunk, LogMsg, RowId};
-use ::rerun::{EntityPath, RecordingStream, RecordingStreamBuilder, TimePoint, Timeline};
+use re_sdk::log::{Chunk, LogMsg, RowId};
+use re_sdk::{EntityPath, RecordingStream, RecordingStreamBuilder, TimePoint, Timeline};
+use re_sdk_types::blueprint::archetypes::TimeAxis;
+use re_sdk_types::datatypes::TimeRange;
 
 use super::entities::{DISTANCE_CM, EVENTS, MAP, SIGNALS, SIM_TIME, WORLD};
 use super::geometry::{rr_err, series_style};

@@ -1,11 +1,13 @@
 //! Static parts of a recording: series styles, course geometry, hull shapes, coordinate frames;
 //! and the pose conversion shared by the writer.
 
-use ::rerun::{
-    Boxes2D, Boxes3D, Color, FillMode, LineStrip2D, LineStrip3D, LineStrips2D, LineStrips3D,
-    Points2D, Points3D, Quaternion, Radius, RecordingStream, SeriesLines, Transform3D,
+use re_sdk::RecordingStream;
+use re_sdk_types::archetypes::{
+    Boxes2D, Boxes3D, LineStrips2D, LineStrips3D, Points2D, Points3D, SeriesLines, Transform3D,
     ViewCoordinates,
 };
+use re_sdk_types::components::{Color, FillMode, LineStrip2D, LineStrip3D, Radius};
+use re_sdk_types::datatypes::Quaternion;
 
 use super::entities::*;
 use super::plots::Plot;

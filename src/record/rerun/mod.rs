@@ -28,7 +28,7 @@ use std::path::PathBuf;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use ::rerun::{RecordingStream, RecordingStreamBuilder};
+use re_sdk::{RecordingStream, RecordingStreamBuilder};
 use crossbeam::channel::{bounded, Receiver, Sender};
 
 use self::block::Block;
@@ -41,7 +41,7 @@ use crate::files::Output;
 /// Application id under which the viewer groups tracksim recordings.
 pub const APP_ID: &str = "tracksim";
 /// The address of a viewer started with plain `rerun` on this machine.
-pub const DEFAULT_VIEWER_URL: &str = ::rerun::DEFAULT_CONNECT_URL;
+pub const DEFAULT_VIEWER_URL: &str = re_sdk::DEFAULT_CONNECT_URL;
 
 /// How long `connect` waits for the viewer's port to accept a TCP connection.
 const VIEWER_PROBE_TIMEOUT: Duration = Duration::from_secs(2);
@@ -214,7 +214,7 @@ impl RerunRecorder {
             url: url.to_owned(),
             message,
         };
-        let uri: ::rerun::external::re_uri::ProxyUri = url
+        let uri: re_sdk::external::re_uri::ProxyUri = url
             .parse()
             .map_err(|e| viewer_err(format!("not a Rerun gRPC proxy URL: {e}")))?;
         let host_port = format!("{}:{}", uri.origin.format_host(), uri.origin.port);
@@ -537,7 +537,7 @@ impl Recorder for RerunRecorder {
 }
 
 /// The storage of a recording made with [`RerunRecorder::to_memory`].
-pub struct MemoryRecording(::rerun::sink::MemorySinkStorage);
+pub struct MemoryRecording(re_sdk::sink::MemorySinkStorage);
 
 /// Writes finished memory recordings into one `.rrd` at `path`, each as its own recording
 /// (the viewer lists them side by side). Written beside and renamed, so a failure never leaves
@@ -546,9 +546,9 @@ pub fn write_memory_recordings(
     path: &std::path::Path,
     recordings: &[MemoryRecording],
 ) -> Result<u64, RecordError> {
-    let sinks: Vec<&::rerun::sink::MemorySinkStorage> = recordings.iter().map(|r| &r.0).collect();
+    let sinks: Vec<&re_sdk::sink::MemorySinkStorage> = recordings.iter().map(|r| &r.0).collect();
     let bytes =
-        ::rerun::sink::MemorySinkStorage::concat_memory_sinks_as_bytes(&sinks).map_err(|e| {
+        re_sdk::sink::MemorySinkStorage::concat_memory_sinks_as_bytes(&sinks).map_err(|e| {
             RecordError::Write {
                 path: path.to_path_buf(),
                 message: e.to_string(),

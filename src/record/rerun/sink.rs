@@ -18,10 +18,10 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use ::rerun::external::re_build_info::CrateVersion;
-use ::rerun::external::re_log_encoding::{Encoder, EncodingOptions};
-use ::rerun::log::LogMsg;
-use ::rerun::sink::{LogSink, SinkFlushError};
+use re_build_info::CrateVersion;
+use re_sdk::external::re_log_encoding::{Encoder, EncodingOptions};
+use re_sdk::log::LogMsg;
+use re_sdk::sink::{LogSink, SinkFlushError};
 use crossbeam::channel::{bounded, Receiver, Sender};
 
 /// Messages that may wait for the writer thread before `send` blocks (the SDK's file sink

@@ -12,15 +12,17 @@
 use std::collections::VecDeque;
 use std::sync::Arc;
 
-use ::rerun::components::Scalar;
-use ::rerun::external::arrow::array::{Float64Array, ListArray};
-use ::rerun::external::arrow::buffer::OffsetBuffer;
-use ::rerun::external::arrow::datatypes::{DataType, Field};
-use ::rerun::{
-    Component, ComponentDescriptor, ComponentIdentifier, LineStrip2D, LineStrip3D, LineStrips2D,
-    LineStrips3D, Points2D, Points3D, RecordingStream, Scalars, SerializedComponentColumn, TextLog,
-    TimeColumn, Transform3D,
+use re_sdk::external::arrow::array::{Float64Array, ListArray};
+use re_sdk::external::arrow::buffer::OffsetBuffer;
+use re_sdk::external::arrow::datatypes::{DataType, Field};
+use re_sdk::log::TimeColumn;
+use re_sdk::{
+    Component, ComponentDescriptor, ComponentIdentifier, RecordingStream, SerializedComponentColumn,
 };
+use re_sdk_types::archetypes::{
+    LineStrips2D, LineStrips3D, Points2D, Points3D, Scalars, TextLog, Transform3D,
+};
+use re_sdk_types::components::{LineStrip2D, LineStrip3D, Scalar};
 use crossbeam::channel::{Receiver, Sender};
 
 use super::block::Block;
