@@ -256,21 +256,34 @@ pub fn line_chart(path: &Path, chart: &Chart, series: &[Series]) -> Result<(), P
         path: path.to_path_buf(),
         message,
     };
-    let (w, h) = chart.size_px;
-    let mut rgb = vec![0u8; w as usize * h as usize * RGB_BYTES];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, chart.size_px).into_drawing_area();
+    render_png(path, chart.size_px, |root| {
         root.fill(&WHITE).map_err(|e| write_err(e.to_string()))?;
         if chart.x_log {
-            draw(&root, chart, series, x_range.log_scale(), y_range)
+            draw(root, chart, series, x_range.log_scale(), y_range)
         } else {
-            draw(&root, chart, series, x_range, y_range)
+            draw(root, chart, series, x_range, y_range)
         }
         .map_err(write_err)?;
-        root.present().map_err(|e| write_err(e.to_string()))?;
-    }
+        root.present().map_err(|e| write_err(e.to_string()))
+    })
+}
+
+/// Draws a `size_px` picture with `draw` into an 8-bit RGB buffer and writes it to `path` as a
+/// PNG (beside and renamed, so a failure never leaves half a picture or replaces a good one).
+/// Nothing is written when `draw` fails.
+pub(crate) fn render_png(
+    path: &Path,
+    size_px: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), PlotError>,
+) -> Result<(), PlotError> {
+    let write_err = |message: String| PlotError::Write {
+        path: path.to_path_buf(),
+        message,
+    };
+    let (w, h) = size_px;
+    let mut rgb = vec![0u8; w as usize * h as usize * RGB_BYTES];
+    draw(&BitMapBackend::with_buffer(&mut rgb, size_px).into_drawing_area())?;
     let png = encode_png(&rgb, w, h).map_err(|e| write_err(e.to_string()))?;
-    // Written beside and renamed, so a failure never leaves half a picture or replaces a good one.
     crate::files::write_replacing(path, &png).map_err(|e| write_err(e.to_string()))
 }
 
@@ -407,9 +420,9 @@ mod tests {
 
     /// Decodes an RGB(A) PNG into (width, height, bytes per pixel, pixels).
     fn decode(path: &Path) -> (u32, u32, usize, Vec<u8>) {
-        let dec = png::Decoder::new(std::fs::File::open(path).unwrap());
+        let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
         let mut reader = dec.read_info().unwrap();
-        let mut buf = vec![0; reader.output_buffer_size()];
+        let mut buf = vec![0; reader.output_buffer_size().expect("frame size fits in memory")];
         let info = reader.next_frame(&mut buf).unwrap();
         buf.truncate(info.buffer_size());
         (info.width, info.height, info.color_type.samples(), buf)

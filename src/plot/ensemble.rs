@@ -4,9 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::chart::series_color;
+use super::chart::{render_png, series_color};
 use super::font::{self, FAMILY};
 use super::{plot_dir, PlotError};
 use crate::ensemble::method::Method;
@@ -51,6 +52,14 @@ fn err(path: &Path) -> impl Fn(String) -> PlotError + '_ {
 }
 
 fn fan(path: &Path, rows: &[BandRow], model: &str) -> Result<(), PlotError> {
+    render_png(path, SIZE_PX, |root| fan_on(root, path, rows, model))
+}
+
+fn fan_on(
+    root: &DrawingArea<BitMapBackend<'_>, Shift>,
+    path: &Path,
+    rows: &[BandRow], model: &str,
+) -> Result<(), PlotError> {
     let e = err(path);
     let ys = rows.iter().flat_map(|r| {
         let mut v = vec![
@@ -82,7 +91,6 @@ fn fan(path: &Path, rows: &[BandRow], model: &str) -> Result<(), PlotError> {
     }
     let pad = 0.08 * (hi - lo).max(1.0);
     let xpad = 0.05 * (x1 - x0).max(1.0);
-    let root = BitMapBackend::new(path, SIZE_PX).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
     let mut ctx = ChartBuilder::on(&root)
         .caption(
@@ -163,6 +171,14 @@ fn fan(path: &Path, rows: &[BandRow], model: &str) -> Result<(), PlotError> {
 /// The steering delta against target speed: each model's P5-P95 band and P50 line (`rows` holds
 /// the rows of every model run), the paper's points.
 fn fan_delta(path: &Path, rows: &[BandRow]) -> Result<(), PlotError> {
+    render_png(path, SIZE_PX, |root| fan_delta_on(root, path, rows))
+}
+
+fn fan_delta_on(
+    root: &DrawingArea<BitMapBackend<'_>, Shift>,
+    path: &Path,
+    rows: &[BandRow],
+) -> Result<(), PlotError> {
     let e = err(path);
     let ys = rows.iter().flat_map(|r| {
         let mut v = vec![r.steer_delta_pct.p5, r.steer_delta_pct.p95];
@@ -187,7 +203,6 @@ fn fan_delta(path: &Path, rows: &[BandRow]) -> Result<(), PlotError> {
     let lo = lo.min(0.0);
     let pad = 0.08 * (hi - lo).max(1.0);
     let xpad = 0.05 * (x1 - x0).max(1.0);
-    let root = BitMapBackend::new(path, SIZE_PX).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
     let mut ctx = ChartBuilder::on(&root)
         .caption(
@@ -265,6 +280,14 @@ fn fan_delta(path: &Path, rows: &[BandRow]) -> Result<(), PlotError> {
 }
 
 fn tornado(path: &Path, sens: &[SensitivityEntry], model: &str) -> Result<(), PlotError> {
+    render_png(path, SIZE_PX, |root| tornado_on(root, path, sens, model))
+}
+
+fn tornado_on(
+    root: &DrawingArea<BitMapBackend<'_>, Shift>,
+    path: &Path,
+    sens: &[SensitivityEntry], model: &str,
+) -> Result<(), PlotError> {
     let e = err(path);
     let rank: Vec<(String, f64)> = ranking(sens, "steer_delta_pct", &[])
         .into_iter()
@@ -278,7 +301,6 @@ fn tornado(path: &Path, sens: &[SensitivityEntry], model: &str) -> Result<(), Pl
     let n = rank.len();
     let xmax = rank.iter().map(|r| r.1).fold(0.0_f64, f64::max).max(0.05) * 1.1;
     let xmin = rank.iter().map(|r| r.1).fold(0.0_f64, f64::min).min(0.0);
-    let root = BitMapBackend::new(path, SIZE_PX).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
     let label = |y: &f64| -> String {
         let i = (n as f64 - 0.5 - y).round();
