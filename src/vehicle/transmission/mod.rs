@@ -275,15 +275,21 @@ impl Transmission {
         t_out: [f64; 2],
         ideal: &IdealTorques,
     ) -> Vec<f64> {
-        let ports = ideal.port_torques(e, t_out);
         let mut node_t = vec![0.0; self.network.nodes.len()];
+        self.member_torques_into(r, &ideal.port_torques(e, t_out), &mut node_t);
+        node_t
+    }
+
+    /// [`Transmission::member_torques`] for the port torques `ports` (`IdealTorques::port_torques`)
+    /// into `node_t`, one entry per node (overwritten). Allocation-free, for sweeps.
+    pub fn member_torques_into(&self, r: usize, ports: &[f64; 7], node_t: &mut [f64]) {
+        node_t.fill(0.0);
         for (eq, row) in self.network.range_equations(r).zip(&self.maps[r].reaction) {
-            let lam = torque::reaction(row, &ports);
+            let lam = torque::reaction(row, ports);
             for &(node, coef) in &eq.terms {
                 node_t[node] += coef * lam;
             }
         }
-        node_t
     }
 
     /// Name of node `i`.

@@ -194,6 +194,11 @@ pub fn shift_mismatch(t: &Transmission, w_e: f64) -> f64 {
 /// strokes, steer and sprocket torques.
 pub fn power_checks(t: &Transmission, w_e: f64) -> (f64, f64) {
     let lossless = t.clone().with_loss_mode(LossMode::Lossless);
+    let port_nodes = t.network.port_nodes();
+    let nodes = t.network.nodes.len();
+    // Buffers reused over the sweep: element torques and external torques per node.
+    let mut node_t = vec![0.0; nodes];
+    let mut ext = vec![0.0; nodes];
     let mut p_err: f64 = 0.0;
     let mut eq_err: f64 = 0.0;
     for r in 0..t.range_count() {
@@ -203,9 +208,14 @@ pub fn power_checks(t: &Transmission, w_e: f64) -> (f64, f64) {
             let e_avg = def.stroke_start + f * (def.stroke_end - def.stroke_start);
             for d in STEER_SWEEP {
                 let e = [e_avg - d, e_avg + d];
+                // The speed ratios depend on the strokes only: solved once for every torque pair
+                // (what `evaluate` would do for each).
+                let Some(ratios) = lossless.ratios(r, e) else {
+                    return (f64::INFINITY, f64::INFINITY);
+                };
                 for tl in TORQUE_SWEEP {
                     for tr in TORQUE_SWEEP {
-                        let Some(op) = lossless.evaluate(r, w_e, e, [tl, tr]) else {
+                        let Some(op) = lossless.evaluate_with(r, w_e, e, &ratios, [tl, tr]) else {
                             return (f64::INFINITY, f64::INFINITY);
                         };
                         let p_in = op.input_torque_nm * w_e;
@@ -217,9 +227,14 @@ pub fn power_checks(t: &Transmission, w_e: f64) -> (f64, f64) {
                         }
                         let fd = t.final_drive_ratio;
                         let t_out = [tl / fd, tr / fd];
-                        let node_t = t.member_torques(r, e, t_out, &op.ideal);
                         let ports = op.ideal.port_torques(e, t_out);
-                        eq_err = eq_err.max(equilibrium_residual(t, &node_t, &ports));
+                        t.member_torques_into(r, &ports, &mut node_t);
+                        eq_err = eq_err.max(equilibrium_residual(
+                            &port_nodes,
+                            &node_t,
+                            &ports,
+                            &mut ext,
+                        ));
                     }
                 }
             }
@@ -229,17 +244,22 @@ pub fn power_checks(t: &Transmission, w_e: f64) -> (f64, f64) {
 }
 
 /// `max_i |element torques on node i + external torque on node i|` relative to the largest port
-/// torque: zero when every member is in equilibrium.
-fn equilibrium_residual(t: &Transmission, node_t: &[f64], ports: &[f64; 7]) -> f64 {
-    let port_nodes = t.network.port_nodes();
-    let mut ext = vec![0.0; node_t.len()];
+/// torque: zero when every member is in equilibrium. `port_nodes` are the network's port nodes
+/// (`GearNetwork::port_nodes`); `ext` is scratch space, one entry per node.
+fn equilibrium_residual(
+    port_nodes: &[usize; 7],
+    node_t: &[f64],
+    ports: &[f64; 7],
+    ext: &mut [f64],
+) -> f64 {
+    ext.fill(0.0);
     for (p, &n) in port_nodes.iter().enumerate() {
         ext[n] += ports[p];
     }
     let scale = ports.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(1.0);
     node_t
         .iter()
-        .zip(&ext)
+        .zip(ext.iter())
         .fold(0.0_f64, |m, (a, b)| m.max((a + b).abs()))
         / scale
 }
