@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! cargo run --release --example record_demo -- [OUT.rrd] [ROWS] [--csv OUT.csv] [--null] [--connect URL] [--distance]
-//! pip install rerun-sdk==0.36.3   # the viewer and CLI matching the `rerun` crate
+//! pip install rerun-sdk==0.36.3   # the viewer and CLI matching the Rerun SDK crates (re_sdk 0.36.3)
 //! rerun rrd verify OUT.rrd
 //! rerun OUT.rrd
 //! ```

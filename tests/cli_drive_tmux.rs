@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 /// Longest wait for the panel or the end of a session (debug build on a busy 2-core machine).
 const WAIT: Duration = Duration::from_secs(90);
 
-/// The Rerun SDK version matching the `rerun` crate.
+/// The Rerun SDK version matching the `re_sdk` crate.
 const RERUN_SDK: &str = "rerun-sdk==0.36.3";
 
 /// A tmux server on a private socket, killed when dropped.

@@ -63,7 +63,7 @@ fn small_blocks() -> RerunOptions {
     }
 }
 
-/// The Rerun Python SDK the recordings are written for (it matches the `rerun` crate, 0.36.3).
+/// The Rerun Python SDK the recordings are written for (it matches the `re_sdk` crate, 0.36.3).
 const RERUN_SDK_VERSION: &str = "0.36.3";
 
 /// A Python interpreter with the Rerun SDK at [`RERUN_SDK_VERSION`], which also runs the Rerun

@@ -422,7 +422,12 @@ mod tests {
     fn decode(path: &Path) -> (u32, u32, usize, Vec<u8>) {
         let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
         let mut reader = dec.read_info().unwrap();
-        let mut buf = vec![0; reader.output_buffer_size().expect("frame size fits in memory")];
+        let mut buf = vec![
+            0;
+            reader
+                .output_buffer_size()
+                .expect("frame size fits in memory")
+        ];
         let info = reader.next_frame(&mut buf).unwrap();
         buf.truncate(info.buffer_size());
         (info.width, info.height, info.color_type.samples(), buf)

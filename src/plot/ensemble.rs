@@ -58,7 +58,8 @@ fn fan(path: &Path, rows: &[BandRow], model: &str) -> Result<(), PlotError> {
 fn fan_on(
     root: &DrawingArea<BitMapBackend<'_>, Shift>,
     path: &Path,
-    rows: &[BandRow], model: &str,
+    rows: &[BandRow],
+    model: &str,
 ) -> Result<(), PlotError> {
     let e = err(path);
     let ys = rows.iter().flat_map(|r| {
@@ -92,7 +93,7 @@ fn fan_on(
     let pad = 0.08 * (hi - lo).max(1.0);
     let xpad = 0.05 * (x1 - x0).max(1.0);
     root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
-    let mut ctx = ChartBuilder::on(&root)
+    let mut ctx = ChartBuilder::on(root)
         .caption(
             format!("{model}: fuel against target speed, ensemble P5-P95 and P50"),
             (FAMILY, TITLE_PX),
@@ -204,7 +205,7 @@ fn fan_delta_on(
     let pad = 0.08 * (hi - lo).max(1.0);
     let xpad = 0.05 * (x1 - x0).max(1.0);
     root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
-    let mut ctx = ChartBuilder::on(&root)
+    let mut ctx = ChartBuilder::on(root)
         .caption(
             "Steering delta against target speed: ensemble P5-P95 and P50",
             (FAMILY, TITLE_PX),
@@ -286,7 +287,8 @@ fn tornado(path: &Path, sens: &[SensitivityEntry], model: &str) -> Result<(), Pl
 fn tornado_on(
     root: &DrawingArea<BitMapBackend<'_>, Shift>,
     path: &Path,
-    sens: &[SensitivityEntry], model: &str,
+    sens: &[SensitivityEntry],
+    model: &str,
 ) -> Result<(), PlotError> {
     let e = err(path);
     let rank: Vec<(String, f64)> = ranking(sens, "steer_delta_pct", &[])
@@ -310,7 +312,7 @@ fn tornado_on(
             String::new()
         }
     };
-    let mut ctx = ChartBuilder::on(&root)
+    let mut ctx = ChartBuilder::on(root)
         .caption(
             format!("{model}: steering delta, first-order index (target mean)"),
             (FAMILY, TITLE_PX),

@@ -28,8 +28,8 @@ use std::path::PathBuf;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use re_sdk::{RecordingStream, RecordingStreamBuilder};
 use crossbeam::channel::{bounded, Receiver, Sender};
+use re_sdk::{RecordingStream, RecordingStreamBuilder};
 
 use self::block::Block;
 use self::writer::{Msg, WriterConfig};

@@ -18,11 +18,11 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
+use crossbeam::channel::{bounded, Receiver, Sender};
 use re_build_info::CrateVersion;
 use re_sdk::external::re_log_encoding::{Encoder, EncodingOptions};
 use re_sdk::log::LogMsg;
 use re_sdk::sink::{LogSink, SinkFlushError};
-use crossbeam::channel::{bounded, Receiver, Sender};
 
 /// Messages that may wait for the writer thread before `send` blocks (the SDK's file sink
 /// uses the same bound).

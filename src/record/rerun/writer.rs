@@ -12,6 +12,7 @@
 use std::collections::VecDeque;
 use std::sync::Arc;
 
+use crossbeam::channel::{Receiver, Sender};
 use re_sdk::external::arrow::array::{Float64Array, ListArray};
 use re_sdk::external::arrow::buffer::OffsetBuffer;
 use re_sdk::external::arrow::datatypes::{DataType, Field};
@@ -23,7 +24,6 @@ use re_sdk_types::archetypes::{
     LineStrips2D, LineStrips3D, Points2D, Points3D, Scalars, TextLog, Transform3D,
 };
 use re_sdk_types::components::{LineStrip2D, LineStrip3D, Scalar};
-use crossbeam::channel::{Receiver, Sender};
 
 use super::block::Block;
 use super::blueprint::layout;
