@@ -69,7 +69,7 @@ fn the_calibrated_driver_file_holds_the_relay_tests_of_the_calibrated_vehicle() 
     let v = Vehicle::load("vehicles/bradley-m2a2.toml", VEHICLE).unwrap();
     let speeds: Vec<f64> = d.schedule.iter().map(|p| p.speed_kph).collect();
     assert_eq!(speeds, [15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0]);
-    let dt = tracksim::sim::lap::LapOptions::default().dt_s;
+    let dt = tracksim::sim::relay::RELAY_STEP_S;
     let measured = tracksim::analysis::tune::tune_schedule(&v, &speeds, dt, 2).unwrap();
     let close = |a: f64, b: f64| (a - b).abs() <= RELAY_REL_TOL * b.abs();
     for (m, f) in measured.iter().zip(&d.schedule) {

@@ -50,6 +50,11 @@ pub struct LapArgs {
     /// the PID driver at --speed-kph. See docs/drive.md.
     #[arg(long, value_name = "FILE")]
     pub replay: Option<PathBuf>,
+    /// Integration step, ms (three-step Adams-Bashforth). The default is the step the lap
+    /// step-size study keeps (docs/performance.md); 2 ms is the step laps took before, the
+    /// reference of that study. At most the driver's 10 ms update period.
+    #[arg(long, default_value_t = crate::sim::lap::LAP_STEP_S * 1e3, value_name = "MS")]
+    pub step_ms: f64,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -59,12 +64,13 @@ pub struct LapArgs {
 pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
     let v = Vehicle::load(&vehicle.name, &vehicle.text)?;
     let course = args.course.load()?;
-    let opts = lap_options(
+    let mut opts = lap_options(
         args.laps,
         args.speed_kph,
         load_driver(args.driver.as_deref())?,
         args.realtime,
     )?;
+    opts.dt_s = step_s(args.step_ms)?;
     let replay = args.replay.as_deref().map(load_replay).transpose()?;
     let geometry = course_geometry(&course);
     let target = RecordTarget {
@@ -86,6 +92,17 @@ pub fn run(vehicle: &VehicleSource, args: &LapArgs) -> anyhow::Result<()> {
         println!("recorded: {written}");
     }
     Ok(())
+}
+
+/// `--step-ms` in seconds, checked: a positive step of at most the driver period.
+fn step_s(step_ms: f64) -> anyhow::Result<f64> {
+    let max_ms = crate::sim::run::DRIVER_PERIOD_S * 1e3;
+    if !(step_ms.is_finite() && step_ms > 0.0 && step_ms <= max_ms) {
+        anyhow::bail!(
+            "--step-ms must be a positive step of at most {max_ms} ms (the driver's update period), found {step_ms}"
+        );
+    }
+    Ok(step_ms * 1e-3)
 }
 
 fn print_table(r: &LapReport) {

@@ -12,7 +12,7 @@ use super::{print_json, VehicleSource};
 use crate::analysis::tune::tune_schedule;
 use crate::sim::files::driver_file::{DriverFile, SchedulePoint, PID_FOLLOWER_TOML};
 use crate::sim::files::tune_file::write_driver_file;
-use crate::sim::lap::LapOptions;
+use crate::sim::relay::RELAY_STEP_S;
 use crate::vehicle::model::Vehicle;
 
 /// Options of `tracksim tune`.
@@ -99,7 +99,7 @@ pub(crate) fn tuned_driver(
     name: &str,
     threads: usize,
 ) -> anyhow::Result<(Vec<SchedulePoint>, String, DriverFile)> {
-    let schedule = tune_schedule(v, speeds, LapOptions::default().dt_s, threads)?;
+    let schedule = tune_schedule(v, speeds, RELAY_STEP_S, threads)?;
     let text = write_driver_file(input, &schedule, rule, command);
     let parsed = DriverFile::parse(name, &text)?;
     Ok((schedule, text, parsed))

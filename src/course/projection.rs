@@ -34,6 +34,35 @@ fn closest_on_segment(s: &Samples, j: usize, px: f64, py: f64) -> (f64, f64) {
     (t, fx * fx + fy * fy)
 }
 
+/// Segments in one projection window.
+const WINDOW: usize = 2 * PROJECT_WINDOW_SEGMENTS + 1;
+
+/// [`closest_on_segment`] for the [`WINDOW`] segments from `first` (all inside the path), as
+/// `(t, dist^2)` per segment: the same arithmetic on slices, without per-segment index
+/// wrapping or bounds checks.
+#[inline]
+#[allow(clippy::needless_range_loop)] // index loops over fixed-size windows
+fn window_distances(s: &Samples, first: usize, px: f64, py: f64) -> ([f64; WINDOW], [f64; WINDOW]) {
+    let xs = &s.x_m[first..first + WINDOW + 1];
+    let ys = &s.y_m[first..first + WINDOW + 1];
+    let mut t = [0.0; WINDOW];
+    let mut d2 = [0.0; WINDOW];
+    for k in 0..WINDOW {
+        let (ax, ay) = (xs[k], ys[k]);
+        let (dx, dy) = (xs[k + 1] - ax, ys[k + 1] - ay);
+        let l2 = dx * dx + dy * dy;
+        let tk = if l2 > 0.0 {
+            (((px - ax) * dx + (py - ay) * dy) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let (fx, fy) = (ax + tk * dx - px, ay + tk * dy - py);
+        t[k] = tk;
+        d2[k] = fx * fx + fy * fy;
+    }
+    (t, d2)
+}
+
 /// Station (wrapped on a loop, clamped on an open course) to `(segment, fraction)`.
 #[inline]
 fn locate(s: &Samples, station_m: f64) -> (usize, f64) {
@@ -109,13 +138,26 @@ pub(crate) fn project(
             let mut centre = locate(s, hint).0 as i64;
             for _ in 0..=PROJECT_MAX_SLIDES {
                 let mut edge_hit = false;
-                for off in -w..=w {
-                    let j = seg_index(s, centre, off);
-                    let (t, d2) = closest_on_segment(s, j, x_m, y_m);
-                    examined += 1;
-                    if d2 < best_d2 {
-                        (best_j, best_t, best_d2) = (j, t, d2);
-                        edge_hit = off.abs() == w;
+                if centre >= w && centre + w < n as i64 {
+                    // The window lies inside the path (no wrap, no clamp): scan it as slices.
+                    let first = (centre - w) as usize;
+                    let (t, d2) = window_distances(s, first, x_m, y_m);
+                    examined += WINDOW;
+                    for k in 0..WINDOW {
+                        if d2[k] < best_d2 {
+                            (best_j, best_t, best_d2) = (first + k, t[k], d2[k]);
+                            edge_hit = k == 0 || k == WINDOW - 1;
+                        }
+                    }
+                } else {
+                    for off in -w..=w {
+                        let j = seg_index(s, centre, off);
+                        let (t, d2) = closest_on_segment(s, j, x_m, y_m);
+                        examined += 1;
+                        if d2 < best_d2 {
+                            (best_j, best_t, best_d2) = (j, t, d2);
+                            edge_hit = off.abs() == w;
+                        }
                     }
                 }
                 // An open course's ends are real ends, not window edges.

@@ -24,7 +24,7 @@ const RUN_TIMEOUT_S: f64 = 150.0;
 const TERMINAL_ACCEL_MPS2: f64 = 1e-3;
 /// Time the acceleration must stay below the terminal value, s.
 const TERMINAL_HOLD_S: f64 = 2.0;
-/// Integration step of the runs, s: five times the dynamic laps' 2 ms (the same AB3 integrator).
+/// Integration step of the runs, s: five times 2 ms (the same AB3 integrator).
 /// The runs hold full throttle and no steer; Table 1 built from 10 ms runs is within 0.01 % of
 /// the one built from 2 ms runs, and from 20 ms runs within 0.07 % (step-size study in
 /// `tests/quasi_tables.rs`), at a fifth of the cost of 2 ms.

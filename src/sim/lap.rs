@@ -11,7 +11,7 @@ use super::lap_splits::{LapSplit, LapSplits};
 use super::maneuver::StepHook;
 use super::pace::RealtimePacer;
 use super::pedals::PedalCrossings;
-use super::relay::{robust_speed_loop_gains, RelayError, UltimateGain};
+use super::relay::{robust_speed_loop_gains, RelayError, UltimateGain, RELAY_STEP_S};
 use super::run::{driver_steps, SimError, Simulation};
 use super::state::idx;
 use crate::course::Course;
@@ -49,6 +49,16 @@ pub enum LapError {
     },
 }
 
+/// Default integration step of a lap, s: two steps per driver update ([`super::run::DRIVER_PERIOD_S`]).
+/// The step-size study (`tests/sim_lap_step_size.rs`; `compare --json` at 1, 2, 2.5, 5 and 10 ms)
+/// moves each Munson lap's fuel from the 2 ms step by at most 0.12 % (50 km/h; 0.02 % up to
+/// 40 km/h) and its cross-track RMS and maximum by at most 0.8 % and 1.2 %; 2 ms against 1 ms
+/// moves them by 0.07 %, 0.1 % and 0.3 %. At 10 ms (one step per driver update) the 45 and
+/// 50 km/h laps burn 7 % more fuel, so 5 ms is the longest step that keeps the laps. The
+/// integrator is the source paper's three-step Adams-Bashforth at any step
+/// (`tracksim lap --step-ms`).
+pub const LAP_STEP_S: f64 = 5e-3;
+
 /// Lap settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LapOptions {
@@ -70,11 +80,11 @@ pub struct LapOptions {
 }
 
 impl Default for LapOptions {
-    /// 2 ms step (see `ManeuverOptions`), one lap, 300 m run-in (enough to reach 50 km/h at
+    /// [`LAP_STEP_S`] step, one lap, 300 m run-in (enough to reach 50 km/h at
     /// full throttle), the embedded driver file `drivers/pid-follower.toml`.
     fn default() -> Self {
         Self {
-            dt_s: 2e-3,
+            dt_s: LAP_STEP_S,
             laps: 1,
             run_in_m: 300.0,
             driver: Arc::new(DriverFile::embedded().clone()),
@@ -114,7 +124,7 @@ impl LapOptions {
         };
         let ug = match given {
             Some(ug) => ug,
-            None => robust_speed_loop_gains(vehicle, level.surface, target_kph, self.dt_s)?,
+            None => robust_speed_loop_gains(vehicle, level.surface, target_kph, RELAY_STEP_S)?,
         };
         let g = self.driver.speed_gains(ug);
         Ok(SpeedLoopReport {

@@ -155,6 +155,11 @@ pub fn speed_loop_gains(
         .ok_or(RelayError::NoOscillation { speed_kph })
 }
 
+/// Integration step of the relay tests, s: the step the driver file's gain schedule was measured
+/// at (`tracksim tune`), kept when laps take a longer step ([`crate::sim::lap::LAP_STEP_S`]) so
+/// a tuned schedule is reproduced bit for bit.
+pub const RELAY_STEP_S: f64 = 2e-3;
+
 /// Grades (fractions) of the relay tests behind one schedule entry: level and climbs up to 6 %,
 /// covering the Munson stand-in's -1.4 ... +1.7 % and its 4.7 % hill (courses/munson.toml) and
 /// the calibrated course's grades (x3.58, courses/munson.toml: most climbs within 6 %). With
