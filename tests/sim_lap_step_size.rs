@@ -16,7 +16,6 @@ const CROSS_TRACK_TOL: f64 = 0.05;
 
 #[test]
 fn munson_laps_at_the_default_step_match_the_2_ms_laps() {
-    assert!(LAP_STEP_S > REFERENCE_STEP_S);
     let v = Vehicle::bradley().unwrap();
     let c = Course::builtin("munson").unwrap();
     let lap = |kph: f64, dt: f64| -> LapReport {

@@ -162,7 +162,8 @@ impl PathFollower {
             station.clamp(0.0, len)
         };
         let x = s / self.profile_spacing_m;
-        let i = (x.floor() as usize).min(self.profile.len().saturating_sub(2));
+        // `s >= 0`, so truncation is the floor (without libm's `floor` call)
+        let i = (x as usize).min(self.profile.len().saturating_sub(2));
         let f = x - i as f64;
         self.profile[i] * (1.0 - f) + self.profile[i + 1] * f
     }

@@ -44,6 +44,8 @@ pub struct RunRecorder {
     row: [f64; N_SIGNALS],
     density: f64,
     last_range: Option<usize>,
+    /// The recorder drops everything (the null recorder): steps are not assembled into rows.
+    discards: bool,
 }
 
 impl RunRecorder {
@@ -91,12 +93,13 @@ impl RunRecorder {
             },
         })?;
         Ok(Self {
-            rec,
             dec: Decimator::new(dt_s, rate_hz)?,
             k: 0,
             row: [0.0; N_SIGNALS],
             density: vehicle.engine.fuel_density_kg_per_l(),
             last_range: None,
+            discards: rec.discards_everything(),
+            rec,
         })
     }
 
@@ -131,6 +134,10 @@ impl RunRecorder {
         d: &DriverTelemetry,
         z_m: impl FnOnce() -> f64,
     ) {
+        if self.discards {
+            self.k += 1;
+            return;
+        }
         let t = sim.state.t;
         if self.last_range.is_some_and(|r| r != s.range) {
             let name = &sim.plant.vehicle.transmission.network.ranges[s.range].name;

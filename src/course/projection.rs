@@ -51,8 +51,10 @@ fn window_distances(s: &Samples, first: usize, px: f64, py: f64) -> ([f64; WINDO
         let (ax, ay) = (xs[k], ys[k]);
         let (dx, dy) = (xs[k + 1] - ax, ys[k + 1] - ay);
         let l2 = dx * dx + dy * dy;
+        // `max` then `min` is `clamp` for the finite quotient of a segment of positive length,
+        // and lets the loop run in vector registers
         let tk = if l2 > 0.0 {
-            (((px - ax) * dx + (py - ay) * dy) / l2).clamp(0.0, 1.0)
+            (((px - ax) * dx + (py - ay) * dy) / l2).max(0.0).min(1.0)
         } else {
             0.0
         };
@@ -79,7 +81,8 @@ fn locate(s: &Samples, station_m: f64) -> (usize, f64) {
         station_m.clamp(0.0, len)
     };
     let f = st / s.spacing_m;
-    let j = (f.floor() as usize).min(n - 1);
+    // `st >= 0`, so truncation is the floor (without libm's `floor` call)
+    let j = (f as usize).min(n - 1);
     (j, (f - j as f64).clamp(0.0, 1.0))
 }
 

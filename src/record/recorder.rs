@@ -133,6 +133,12 @@ pub trait Recorder: Send {
     fn finish_failed(self: Box<Self>) -> Result<RecordSummary, RecordError> {
         self.finish()
     }
+
+    /// True when samples and events are dropped unseen (the null recorder): a runner may then
+    /// skip assembling them.
+    fn discards_everything(&self) -> bool {
+        false
+    }
 }
 
 /// A recorder that records nothing, at no cost; for batch runs and benchmarks.
@@ -160,6 +166,10 @@ impl Recorder for NullRecorder {
 
     fn finish(self: Box<Self>) -> Result<RecordSummary, RecordError> {
         Ok(RecordSummary::default())
+    }
+
+    fn discards_everything(&self) -> bool {
+        true
     }
 }
 

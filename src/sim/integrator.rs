@@ -11,18 +11,22 @@
 //! by the convergence test of the maneuver runner.
 
 /// Adams-Bashforth history for a state of `N` values.
+///
+/// The two past derivatives sit in a ring of two slots: a step overwrites the older one with the
+/// current derivative, so the history is never shifted (a copy of `2 N` values per step saved).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdamsBashforth3<const N: usize> {
-    f1: [f64; N],
-    f2: [f64; N],
+    /// `hist[newest]` is `f_{n-1}`, the other slot `f_{n-2}`.
+    hist: [[f64; N]; 2],
+    newest: usize,
     steps: usize,
 }
 
 impl<const N: usize> Default for AdamsBashforth3<N> {
     fn default() -> Self {
         Self {
-            f1: [0.0; N],
-            f2: [0.0; N],
+            hist: [[0.0; N]; 2],
+            newest: 0,
             steps: 0,
         }
     }
@@ -37,12 +41,19 @@ impl<const N: usize> AdamsBashforth3<N> {
     /// A history seeded with the two previous derivatives `f_{n-1}`, `f_{n-2}` (the next step is
     /// full AB3).
     pub fn with_history(f1: [f64; N], f2: [f64; N]) -> Self {
-        Self { f1, f2, steps: 2 }
+        Self {
+            hist: [f1, f2],
+            newest: 0,
+            steps: 2,
+        }
     }
 
     /// Advances `y` by `dt` with the current derivative `f`.
     #[inline]
     pub fn step(&mut self, y: &mut [f64; N], f: &[f64; N], dt: f64) {
+        let older = 1 - self.newest;
+        let [a, b] = &mut self.hist;
+        let (f1, f2) = if self.newest == 0 { (a, b) } else { (b, a) };
         match self.steps {
             0 => {
                 for i in 0..N {
@@ -51,17 +62,18 @@ impl<const N: usize> AdamsBashforth3<N> {
             }
             1 => {
                 for i in 0..N {
-                    y[i] += dt * (1.5 * f[i] - 0.5 * self.f1[i]);
+                    y[i] += dt * (1.5 * f[i] - 0.5 * f1[i]);
                 }
             }
             _ => {
                 for i in 0..N {
-                    y[i] += dt * (23.0 * f[i] - 16.0 * self.f1[i] + 5.0 * self.f2[i]) / 12.0;
+                    y[i] += dt * (23.0 * f[i] - 16.0 * f1[i] + 5.0 * f2[i]) / 12.0;
                 }
             }
         }
-        self.f2 = self.f1;
-        self.f1 = *f;
+        // f_{n-2} is no longer needed: its slot takes f_n, which becomes the newest.
+        *f2 = *f;
+        self.newest = older;
         self.steps += 1;
     }
 }

@@ -13,6 +13,7 @@ use std::cell::Cell;
 
 use crate::units::G;
 use crate::vehicle::drivetrain::{DrivetrainInput, DrivetrainParams, DrivetrainSolution};
+use crate::vehicle::engine::LookupHints;
 use crate::vehicle::hull::resistance::Resistance;
 use crate::vehicle::hull::steering::{TurnInput, TurnResistance};
 use crate::vehicle::hull::Ground;
@@ -114,6 +115,9 @@ pub struct Plant<'v> {
     /// The same for the fuelling throttle and the schedule's indicated torque there (N·m): it
     /// settles to the pedal within a second of a pedal move and then stays put.
     fuelling_cache: Cell<[f64; 2]>,
+    /// Where this run's engine-table lookups fell last (the engine speed and the fuelling
+    /// throttle move little per step, so the tables' searches are skipped; same bits).
+    engine_hints: LookupHints,
 }
 
 impl<'v> Plant<'v> {
@@ -124,6 +128,7 @@ impl<'v> Plant<'v> {
             controller: RatioController::new(&vehicle.transmission.control, &vehicle.schedule),
             schedule_cache: Cell::new([f64::NAN; 2]),
             fuelling_cache: Cell::new([f64::NAN; 2]),
+            engine_hints: LookupHints::default(),
         }
     }
 
@@ -152,11 +157,13 @@ impl<'v> Plant<'v> {
         let ind_sched = if fuelling == fuel_throttle {
             ind_sched
         } else {
-            let t = v.engine.scheduled_indicated_nm(fuel_throttle);
+            let t = v
+                .engine
+                .scheduled_indicated_near(fuel_throttle, &self.engine_hints);
             self.fuelling_cache.set([fuel_throttle, t]);
             t
         };
-        let eng = v.engine.torque_at(w, ind_sched);
+        let eng = v.engine.torque_near(w, ind_sched, &self.engine_hints);
         let [pedal, w_sched] = self.schedule_cache.get();
         let w_sched = if pedal == controls.throttle {
             w_sched

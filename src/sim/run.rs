@@ -178,7 +178,7 @@ impl<'v> Simulation<'v> {
                 &mut self.deriv,
                 &mut self.signals,
             )
-            .ok_or(SimError::Transmission {
+            .ok_or_else(|| SimError::Transmission {
                 t_s: t,
                 range: 0,
                 stroke: [

@@ -82,15 +82,18 @@ impl Otg {
     /// and the new state. Does not allocate. On error the stored trajectory is dropped and
     /// the next call re-plans.
     pub fn update(&mut self, input: &Input) -> Result<(Status, State), TrajError> {
-        let (mut stored, trajectory) = match self.plan.take() {
+        // The stored plan is read and updated in place (it is a few hundred bytes; moving it out
+        // and back each cycle cost more than stepping along it).
+        let (stored, trajectory) = match &mut self.plan {
             Some(plan) if plan.0 == *input => {
                 self.new_calculation = false;
                 plan
             }
             _ => {
+                self.plan = None;
                 self.new_calculation = true;
                 self.steps = 0;
-                (*input, calculate(input)?)
+                self.plan.insert((*input, calculate(input)?))
             }
         };
         self.steps += 1;
@@ -104,7 +107,6 @@ impl Otg {
         } else {
             Status::Working
         };
-        self.plan = Some((stored, trajectory));
         Ok((status, state))
     }
 

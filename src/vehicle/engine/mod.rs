@@ -62,6 +62,8 @@ pub mod table;
 
 pub use spec::{AccessorySpec, EngineSpec, FrictionSpec, FuelSpec, FullLoadSpec, ScheduleSpec};
 
+use std::cell::Cell;
+
 use crate::units::RADPS_PER_RPM;
 use crate::validate::{Checker, SpecError};
 use table::Table1;
@@ -94,6 +96,20 @@ pub struct EngineTorque {
     pub indicated_nm: f64,
     /// True when fuel is being burnt (`indicated_nm > 0`).
     pub fuelled: bool,
+}
+
+/// Where one simulation's engine-table lookups fell last (see [`Table1::eval_near`]): each
+/// step's arguments are close to the last step's, so they usually fall in the same interval.
+#[derive(Debug, Clone, Default)]
+pub struct LookupHints {
+    /// The full-load table at the engine speed.
+    pub full_load: Cell<usize>,
+    /// The schedule's speed table at the fuelling throttle.
+    pub sched_speed: Cell<usize>,
+    /// The schedule's fuelling fraction at the fuelling throttle.
+    pub sched_fraction: Cell<usize>,
+    /// The full-load table at the scheduled speed.
+    pub sched_full_load: Cell<usize>,
 }
 
 /// The runtime engine: the spec converted to rad/s and tables, ready for per-step use.
@@ -324,11 +340,17 @@ impl Engine {
     /// the droop line continued to zero at the fuel-cut speed, zero below stall.
     #[inline]
     pub fn indicated_full_load_nm(&self, w_radps: f64) -> f64 {
+        self.indicated_full_load_by(w_radps, |w| self.full_load.eval(w))
+    }
+
+    /// [`Engine::indicated_full_load_nm`] with the full-load table read by `full_load`.
+    #[inline]
+    fn indicated_full_load_by(&self, w_radps: f64, full_load: impl FnOnce(f64) -> f64) -> f64 {
         let w = Self::clamp_speed(w_radps);
         if w < self.w_stall {
             0.0
         } else if w <= self.w_high_idle {
-            self.full_load.eval(w) + self.friction_torque_nm(w)
+            full_load(w) + self.friction_torque_nm(w)
         } else {
             (self.ind_high_idle_nm + self.droop_slope_nm_per_radps * (w - self.w_high_idle))
                 .max(0.0)
@@ -393,6 +415,33 @@ impl Engine {
             indicated_nm,
             fuelled: indicated_nm > 0.0,
         }
+    }
+
+    /// [`Engine::scheduled_indicated_nm`] with the tables read from the intervals `hints` holds
+    /// (and left on the ones the arguments fell in): the same bits, without the searches while
+    /// the throttle moves little from step to step.
+    #[inline]
+    pub fn scheduled_indicated_near(&self, throttle: f64, hints: &LookupHints) -> f64 {
+        let th = Self::clamp_throttle(throttle);
+        let w_sched = self.sched_speed.eval_near(th, &hints.sched_speed);
+        self.sched_fraction.eval_near(th, &hints.sched_fraction)
+            * self.indicated_full_load_by(w_sched, |w| {
+                self.full_load.eval_near(w, &hints.sched_full_load)
+            })
+    }
+
+    /// [`Engine::torque_at`] with the full-load table read from the interval `hints` holds: the
+    /// same bits, without the search while the engine speed stays in one interval.
+    #[inline]
+    pub fn torque_near(
+        &self,
+        w_radps: f64,
+        scheduled_indicated_nm: f64,
+        hints: &LookupHints,
+    ) -> EngineTorque {
+        let ind_full =
+            self.indicated_full_load_by(w_radps, |w| self.full_load.eval_near(w, &hints.full_load));
+        self.torque_at_full_load(w_radps, ind_full, scheduled_indicated_nm)
     }
 
     /// Fuel mass rate `ṁ = T_ind·ω/(η_ind·LHV)`, kg/s (never negative).

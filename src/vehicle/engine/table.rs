@@ -40,6 +40,25 @@ impl Table1 {
         }
     }
 
+    /// [`Table1::eval`] starting from the interval `hint` holds (the index of its lower
+    /// breakpoint), and leaving there the interval `x` fell in: a caller whose argument moves
+    /// little from call to call (an engine speed step by step) skips the search. The result is
+    /// the bits of `eval(x)` whatever the hint.
+    #[inline]
+    pub fn eval_near(&self, x: f64, hint: &std::cell::Cell<usize>) -> f64 {
+        let h = hint.get();
+        if h + 1 < self.x.len() && self.x[h] <= x && x < self.x[h + 1] {
+            let (x0, x1) = (self.x[h], self.x[h + 1]);
+            let (y0, y1) = (self.y[h], self.y[h + 1]);
+            return y0 + (y1 - y0) * (x - x0) / (x1 - x0);
+        }
+        let i = self.x.partition_point(|&xi| xi <= x);
+        if i > 0 && i < self.x.len() {
+            hint.set(i - 1);
+        }
+        self.eval(x)
+    }
+
     /// The breakpoints.
     pub fn xs(&self) -> &[f64] {
         &self.x
@@ -66,6 +85,30 @@ mod tests {
         assert_eq!(t.eval(-5.0), 10.0);
         assert_eq!(t.eval(9.0), 0.0);
         assert_eq!(t.eval(f64::NAN), 10.0);
+    }
+
+    #[test]
+    fn a_hinted_lookup_gives_the_bits_of_the_search_from_any_hint() {
+        let t = Table1::new(vec![0.0, 1.0, 3.0, 3.5], vec![10.0, 20.0, 0.0, 7.0]).unwrap();
+        let hint = std::cell::Cell::new(0);
+        for k in -10..50 {
+            let x = k as f64 * 0.0917;
+            for h in [0, 1, 2, 3, 7] {
+                hint.set(h);
+                assert_eq!(
+                    t.eval_near(x, &hint).to_bits(),
+                    t.eval(x).to_bits(),
+                    "{x} {h}"
+                );
+                // the hint is left on the interval x fell in
+                assert_eq!(
+                    t.eval_near(x, &hint).to_bits(),
+                    t.eval(x).to_bits(),
+                    "{x} {h}"
+                );
+            }
+        }
+        assert_eq!(t.eval_near(f64::NAN, &hint), 10.0);
     }
 
     #[test]
