@@ -53,6 +53,7 @@ impl Controls {
     }
 
     /// The controls with every value clamped to its physical range, NaN mapped to zero.
+    #[inline]
     pub fn clamped(self) -> Self {
         fn c(v: f64, lo: f64, hi: f64) -> f64 {
             if v.is_nan() {

@@ -10,14 +10,17 @@ use super::samples::Samples;
 use drivers::path::{wrap_angle, PathPoint, Projection};
 
 /// Half-width of the local projection search around the hint, in segments. A vehicle moves less
-/// than a metre per step (18 m/s at 10 ms is 0.18 m), so the true station is within a few
-/// segments of last step's; 8 leaves room for a hint a few steps old.
-pub const PROJECT_WINDOW_SEGMENTS: usize = 8;
+/// than a metre per driver update (18 m/s at 10 ms is 0.18 m), so the true station is within a
+/// segment or two of the last update's; 4 leaves room for a hint a few updates old, and a
+/// staler one slides the window.
+pub const PROJECT_WINDOW_SEGMENTS: usize = 4;
 
 /// How many times the local window may slide when the best segment lies on its edge (the pose
-/// moved further than the window since the hint). After that the local answer stands; the cost
-/// stays bounded by `(2 * PROJECT_WINDOW_SEGMENTS + 1) * (1 + PROJECT_MAX_SLIDES)` segments.
-pub const PROJECT_MAX_SLIDES: usize = 4;
+/// moved further than the window since the hint): each slide moves it by up to
+/// [`PROJECT_WINDOW_SEGMENTS`], so a hint up to 40 segments stale is found. After that the local
+/// answer stands; the cost stays bounded by
+/// `(2 * PROJECT_WINDOW_SEGMENTS + 1) * (1 + PROJECT_MAX_SLIDES)` segments.
+pub const PROJECT_MAX_SLIDES: usize = 9;
 
 /// The closest point of segment `j` (samples `j`, `j + 1`) to `(px, py)`: `(t, dist^2)`.
 #[inline]
@@ -42,6 +45,7 @@ const WINDOW: usize = 2 * PROJECT_WINDOW_SEGMENTS + 1;
 /// wrapping or bounds checks.
 #[inline]
 #[allow(clippy::needless_range_loop)] // index loops over fixed-size windows
+#[allow(clippy::manual_clamp)] // `clamp` keeps the loop scalar (NaN handling); see below
 fn window_distances(s: &Samples, first: usize, px: f64, py: f64) -> ([f64; WINDOW], [f64; WINDOW]) {
     let xs = &s.x_m[first..first + WINDOW + 1];
     let ys = &s.y_m[first..first + WINDOW + 1];

@@ -49,7 +49,7 @@ impl<const N: usize> AdamsBashforth3<N> {
     }
 
     /// Advances `y` by `dt` with the current derivative `f`.
-    #[inline]
+    #[inline(always)] // so the AVX step (`Simulation::step`) compiles it for AVX
     pub fn step(&mut self, y: &mut [f64; N], f: &[f64; N], dt: f64) {
         let older = 1 - self.newest;
         let [a, b] = &mut self.hist;

@@ -30,6 +30,23 @@ use super::state::{idx, PlantState, N_STATES};
 /// needs no event handling. 0.5 rad/s of sprocket is 0.14 m/s of track.
 pub const REVERSAL_SMOOTHING: f64 = 0.5;
 
+/// Above this argument `tanh` rounds to exactly 1 in double precision (`1 - tanh x < 2^-54` from
+/// x = 19.06; libm computes it up to 22 all the same), so [`tanh_saturating`] skips the call.
+const TANH_IS_ONE: f64 = 19.1;
+
+/// `tanh(x)`, the same bits as `x.tanh()`, without the libm call where the result is +-1 (a
+/// hull at more than 9.6 m/s has saturated its [`REVERSAL_SMOOTHING`]).
+#[inline]
+pub fn tanh_saturating(x: f64) -> f64 {
+    if x > TANH_IS_ONE {
+        1.0
+    } else if x < -TANH_IS_ONE {
+        -1.0
+    } else {
+        x.tanh()
+    }
+}
+
 /// Every signal of one step (SI), for recording and audits.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepSignals {
@@ -137,7 +154,7 @@ impl<'v> Plant<'v> {
     /// Updates the controller state `ctl` (sample and hold over `dt`),
     /// writes the state derivatives into `deriv` and returns the step's signals. `None` when the
     /// transmission has no solution at the commanded strokes (a modelling error).
-    #[inline]
+    #[inline(always)] // so the AVX step (`Simulation::step`) compiles it for AVX
     #[allow(clippy::too_many_arguments)] // every argument is a distinct input of the step: state, controller, two throttles, ground, dt, output
     pub fn evaluate(
         &self,
@@ -201,7 +218,7 @@ impl<'v> Plant<'v> {
             speed_mps: speed,
             yaw_rate_radps: yaw_rate,
         });
-        let dir = (speed / REVERSAL_SMOOTHING).tanh();
+        let dir = tanh_saturating(speed / REVERSAL_SMOOTHING);
         let rolling = v
             .resistance
             .rolling_force_n(m, speed, ground.grade, &ground.surface)
@@ -215,8 +232,8 @@ impl<'v> Plant<'v> {
             [0.0; 2]
         } else {
             [
-                brake_max * (s[0] / REVERSAL_SMOOTHING).tanh(),
-                brake_max * (s[1] / REVERSAL_SMOOTHING).tanh(),
+                brake_max * tanh_saturating(s[0] / REVERSAL_SMOOTHING),
+                brake_max * tanh_saturating(s[1] / REVERSAL_SMOOTHING),
             ]
         };
         let mut input = DrivetrainInput {
@@ -325,3 +342,19 @@ impl<'v> Plant<'v> {
 
 /// Standard gravity re-exported for the runners' feasibility checks.
 pub const GRAVITY: f64 = G;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_saturating_tanh_is_the_bits_of_tanh() {
+        for k in 0..=60_000 {
+            let x = k as f64 * 5e-4;
+            for x in [x, -x] {
+                assert_eq!(tanh_saturating(x).to_bits(), x.tanh().to_bits(), "{x}");
+            }
+        }
+        assert_eq!(tanh_saturating(f64::NAN).is_nan(), f64::NAN.tanh().is_nan());
+    }
+}

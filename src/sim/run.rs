@@ -62,6 +62,18 @@ pub fn driver_steps(dt_s: f64) -> usize {
     (DRIVER_PERIOD_S / dt_s).round().max(1.0) as usize
 }
 
+/// Whether the CPU running this has AVX (always false off x86-64).
+fn has_avx() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// Names of the state vector entries, for diagnoses.
 const STATE_NAMES: [&str; N_STATES] = [
     "engine speed",
@@ -110,6 +122,8 @@ pub struct Simulation<'v> {
     fuel_response: FuelResponse,
     /// Every signal of the last step (all zero before the first), written in place each step.
     signals: StepSignals,
+    /// The CPU has AVX: the step runs as code compiled for it ([`Simulation::step`]).
+    avx: bool,
 }
 
 impl<'v> Simulation<'v> {
@@ -125,6 +139,7 @@ impl<'v> Simulation<'v> {
             deriv: [0.0; N_STATES],
             fuel_response: FuelResponse::new(&vehicle.engine_response, dt_s),
             signals: StepSignals::default(),
+            avx: has_avx(),
         }
     }
 
@@ -164,8 +179,35 @@ impl<'v> Simulation<'v> {
 
     /// Advances one step with `controls` on `ground` and returns its signals (also kept as
     /// [`Simulation::signals`]). Allocation-free and copy-free.
+    ///
+    /// On a CPU with AVX the same code runs compiled for AVX (checked once, in
+    /// [`Simulation::new`]): the plant's row-by-row loops (transmission losses, the integrator)
+    /// then take four values per instruction instead of two. AVX without FMA rounds every
+    /// operation as SSE2 does, so the results are the same bits either way.
     #[inline]
     pub fn step(&mut self, controls: Controls, ground: Ground) -> Result<&StepSignals, SimError> {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx {
+            // SAFETY: `self.avx` is true only when the CPU reported AVX support (`has_avx`).
+            return unsafe { self.step_avx(controls, ground) };
+        }
+        self.step_portable(controls, ground)
+    }
+
+    /// [`Simulation::step`] compiled for AVX; the caller checks that the CPU has it.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn step_avx(&mut self, controls: Controls, ground: Ground) -> Result<&StepSignals, SimError> {
+        self.step_portable(controls, ground)
+    }
+
+    /// The step itself, inlined into both [`Simulation::step`] variants.
+    #[inline(always)]
+    fn step_portable(
+        &mut self,
+        controls: Controls,
+        ground: Ground,
+    ) -> Result<&StepSignals, SimError> {
         let t = self.state.t;
         self.plant
             .evaluate(
@@ -178,7 +220,7 @@ impl<'v> Simulation<'v> {
                 &mut self.deriv,
                 &mut self.signals,
             )
-            .ok_or_else(|| SimError::Transmission {
+            .ok_or(SimError::Transmission {
                 t_s: t,
                 range: 0,
                 stroke: [

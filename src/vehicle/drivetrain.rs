@@ -85,7 +85,7 @@ pub struct DrivetrainSolution {
 
 impl DrivetrainParams {
     /// Solves the nine equations in the module docs. Allocation-free, a few dozen flops.
-    #[inline]
+    #[inline(always)] // compiled into the AVX step (`Simulation::step`)
     pub fn solve(&self, i: &DrivetrainInput) -> DrivetrainSolution {
         let r = self.sprocket_radius_m;
         let b = self.effective_tread_m;

@@ -338,7 +338,7 @@ impl Steering {
     }
 
     /// The turning resistance for one state (see the module docs for every equation).
-    #[inline]
+    #[inline(always)] // compiled into the AVX step (`Simulation::step`)
     pub fn turn(&self, i: &TurnInput) -> TurnResistance {
         let v = i.speed_mps.abs();
         let om = i.yaw_rate_radps.abs();

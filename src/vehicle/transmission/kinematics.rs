@@ -52,7 +52,7 @@ impl RangeKinematics {
     /// Speed ratios and their stroke derivatives at strokes `e = [e_L, e_R]`.
     /// Returns `None` only if the HSU rows make the motor speeds indeterminate (impossible for a
     /// network whose pumps are geared to the input, like the HMPT500-3).
-    #[inline]
+    #[inline(always)] // compiled into the AVX step (`Simulation::step`)
     pub fn ratios(&self, e: [f64; 2]) -> Option<Ratios> {
         let p = &self.pump;
         let s00 = 1.0 - e[0] * p[0][1];

@@ -183,7 +183,7 @@ impl MeshBlock {
     /// Each row's loss `(1 - eta) |lambda v|`, with `lambda = reaction . t` and
     /// `v = relative_speed . u` summed port by port in the order of a row-wise dot product
     /// ([`super::torque::reaction`]), so every row gives the same bits as it would alone.
-    #[inline]
+    #[inline(always)] // so it is compiled for the caller's target features (the AVX step)
     #[allow(clippy::needless_range_loop)] // lane-indexed loops over fixed arrays: they vectorize
     fn losses_w(&self, t: &[f64; PORTS], u: [f64; 3]) -> [f64; LANES] {
         let mut lam = [0.0; LANES];
@@ -249,19 +249,25 @@ impl RangeLosses {
 
     /// Planetary and gear-train loss power for port torques `t` and coordinates `u`: the sum of
     /// the rows' losses in row order.
-    #[inline]
+    #[inline(always)] // so it is compiled for the caller's target features (the AVX step)
     pub fn mesh_losses_w(&self, t: &[f64; PORTS], u: [f64; 3]) -> (f64, f64) {
-        let sum = |blocks: &[MeshBlock]| -> f64 {
-            let mut total = -0.0;
-            for b in blocks {
-                for w in b.losses_w(t, u) {
-                    total += w;
-                }
-            }
-            total
-        };
-        (sum(&self.planetary), sum(&self.gears))
+        (
+            sum_losses(&self.planetary, t, u),
+            sum_losses(&self.gears, t, u),
+        )
     }
+}
+
+/// The sum of the rows' losses of `blocks` in row order.
+#[inline(always)]
+fn sum_losses(blocks: &[MeshBlock], t: &[f64; PORTS], u: [f64; 3]) -> f64 {
+    let mut total = -0.0;
+    for b in blocks {
+        for w in b.losses_w(t, u) {
+            total += w;
+        }
+    }
+    total
 }
 
 /// Spin loss and final-drive constants, in SI.

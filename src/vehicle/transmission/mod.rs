@@ -158,7 +158,7 @@ impl Transmission {
     }
 
     /// Speed ratios of range `r` at strokes `e`.
-    #[inline]
+    #[inline(always)] // compiled into the AVX step (`Simulation::step`)
     pub fn ratios(&self, r: usize, e: [f64; 2]) -> Option<Ratios> {
         self.kinematics[r].ratios(e)
     }
@@ -189,7 +189,7 @@ impl Transmission {
     /// [`Transmission::evaluate`] with the ratios at `e` already known (`ratios` must be
     /// `self.ratios(r, e)`): the step loop needs them before the torques, so they are not solved
     /// twice. Allocation-free.
-    #[inline]
+    #[inline(always)] // compiled into the AVX step (`Simulation::step`)
     pub fn evaluate_with(
         &self,
         r: usize,

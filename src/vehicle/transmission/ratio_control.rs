@@ -132,7 +132,7 @@ impl RatioController {
 
     /// Updates `st` for engine speed `w_e`, scheduled speed `w_cmd` (both rad/s) and yoke
     /// position `yoke` in [-1, 1] over a step of `dt` seconds.
-    #[inline]
+    #[inline(always)] // compiled into the AVX step (`Simulation::step`)
     pub fn update(
         &self,
         sched: &RangeSchedule,

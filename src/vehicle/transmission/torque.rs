@@ -32,7 +32,7 @@ const SINGULAR_DET: f64 = 1e-14;
 impl IdealTorques {
     /// Solves the three torque equations of a range at strokes `e` for output torques
     /// `t_out = [T_oL, T_oR]` (torque each output delivers to its final drive, N·m).
-    #[inline]
+    #[inline(always)] // compiled into the AVX step (`Simulation::step`)
     pub fn solve(k: &RangeKinematics, e: [f64; 2], t_out: [f64; 2]) -> Option<Self> {
         let p = &k.pump;
         let o = &k.output;
@@ -59,7 +59,7 @@ impl IdealTorques {
     }
 
     /// The torques applied to the gear network at its seven ports (see [`port`]).
-    #[inline]
+    #[inline(always)] // compiled into the AVX step (`Simulation::step`)
     pub fn port_torques(&self, e: [f64; 2], t_out: [f64; 2]) -> [f64; PORTS] {
         let mut t = [0.0; PORTS];
         t[port::INPUT] = self.input_nm;
