@@ -9,6 +9,7 @@
 //! | module | what it holds |
 //! |---|---|
 //! | [`vehicle`] | the plant, in the order power flows: engine -> transmission (gear network, HMPT500-3, controller) -> drivetrain -> hull (planar body, resistances, Merritt steering); the vehicle spec |
+//! | [`cpu`] | CPU feature detection for the hot loops compiled for AVX |
 //! | [`course`] | centreline import (CSV, GPX, segment TOML), 1 m resampling, curvature, grade, projection |
 //! | [`sim`] | simulation state, the Adams-Bashforth integrator, one plant evaluation, the runners (relay test, maneuver, lap) and the driver file they read |
 //! | [`analysis`] | tools on top of the model and runners: steady operating points, performance sweeps, speed-loop tuning, fuel breakdown |
@@ -37,6 +38,7 @@ pub mod calib;
 #[cfg(feature = "rerun")]
 pub mod cli;
 pub mod course;
+pub mod cpu;
 // The interactive driver and the jobs record through the Rerun recorder and take the CLI's
 // vehicle source: they build with the `rerun` feature, as the command line does.
 #[cfg(feature = "rerun")]

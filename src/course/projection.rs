@@ -43,7 +43,7 @@ const WINDOW: usize = 2 * PROJECT_WINDOW_SEGMENTS + 1;
 /// [`closest_on_segment`] for the [`WINDOW`] segments from `first` (all inside the path), as
 /// `(t, dist^2)` per segment: the same arithmetic on slices, without per-segment index
 /// wrapping or bounds checks.
-#[inline]
+#[inline(always)] // compiled into the AVX projection
 #[allow(clippy::needless_range_loop)] // index loops over fixed-size windows
 #[allow(clippy::manual_clamp)] // `clamp` keeps the loop scalar (NaN handling); see below
 fn window_distances(s: &Samples, first: usize, px: f64, py: f64) -> ([f64; WINDOW], [f64; WINDOW]) {
@@ -91,16 +91,22 @@ fn locate(s: &Samples, station_m: f64) -> (usize, f64) {
 }
 
 /// The interpolated centreline point at `station_m`.
+#[inline]
 pub(crate) fn point_at(s: &Samples, station_m: f64) -> PathPoint {
     let (j, t) = locate(s, station_m);
-    let lerp = |v: &[f64]| v[j] + t * (v[j + 1] - v[j]);
-    let h0 = s.heading_rad[j];
+    // one bounds check per array: the two samples as a slice of two
+    let lerp = |v: &[f64]| {
+        let w = &v[j..j + 2];
+        w[0] + t * (w[1] - w[0])
+    };
+    let h = &s.heading_rad[j..j + 2];
+    let h0 = h[0];
     PathPoint {
         station_m: (j as f64 + t) * s.spacing_m,
         x_m: lerp(&s.x_m),
         y_m: lerp(&s.y_m),
         z_m: lerp(&s.z_m),
-        heading_rad: wrap_angle(h0 + t * wrap_angle(s.heading_rad[j + 1] - h0)),
+        heading_rad: wrap_angle(h0 + t * wrap_angle(h[1] - h0)),
         curvature_per_m: lerp(&s.curvature_per_m),
         grade: lerp(&s.grade),
     }
@@ -119,8 +125,39 @@ fn seg_index(s: &Samples, base: i64, offset: i64) -> usize {
 }
 
 /// Projects `(x, y, heading)` onto the centreline. Returns the projection and the number of
-/// segments examined (the cost: bounded with a hint, the whole path without one).
+/// segments examined (the cost: bounded with a hint, the whole path without one). Where the
+/// CPU has AVX the same code runs compiled for it (see [`crate::cpu`]; the same bits).
 pub(crate) fn project(
+    s: &Samples,
+    x_m: f64,
+    y_m: f64,
+    heading_rad: f64,
+    hint_station_m: Option<f64>,
+) -> (Projection, usize) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::cpu::has_avx() {
+        // SAFETY: the CPU reported AVX.
+        return unsafe { project_avx(s, x_m, y_m, heading_rad, hint_station_m) };
+    }
+    project_portable(s, x_m, y_m, heading_rad, hint_station_m)
+}
+
+/// [`project`] compiled for AVX; the caller checks that the CPU has it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn project_avx(
+    s: &Samples,
+    x_m: f64,
+    y_m: f64,
+    heading_rad: f64,
+    hint_station_m: Option<f64>,
+) -> (Projection, usize) {
+    project_portable(s, x_m, y_m, heading_rad, hint_station_m)
+}
+
+/// The projection itself, inlined into both [`project`] variants.
+#[inline(always)]
+fn project_portable(
     s: &Samples,
     x_m: f64,
     y_m: f64,

@@ -62,18 +62,6 @@ pub fn driver_steps(dt_s: f64) -> usize {
     (DRIVER_PERIOD_S / dt_s).round().max(1.0) as usize
 }
 
-/// Whether the CPU running this has AVX (always false off x86-64).
-fn has_avx() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
 /// Names of the state vector entries, for diagnoses.
 const STATE_NAMES: [&str; N_STATES] = [
     "engine speed",
@@ -139,7 +127,7 @@ impl<'v> Simulation<'v> {
             deriv: [0.0; N_STATES],
             fuel_response: FuelResponse::new(&vehicle.engine_response, dt_s),
             signals: StepSignals::default(),
-            avx: has_avx(),
+            avx: crate::cpu::has_avx(),
         }
     }
 
@@ -188,7 +176,7 @@ impl<'v> Simulation<'v> {
     pub fn step(&mut self, controls: Controls, ground: Ground) -> Result<&StepSignals, SimError> {
         #[cfg(target_arch = "x86_64")]
         if self.avx {
-            // SAFETY: `self.avx` is true only when the CPU reported AVX support (`has_avx`).
+            // SAFETY: `self.avx` is true only when the CPU reported AVX (`cpu::has_avx`).
             return unsafe { self.step_avx(controls, ground) };
         }
         self.step_portable(controls, ground)
