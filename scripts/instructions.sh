@@ -32,6 +32,7 @@ ir() {
 fmt() { python3 -c "import sys; n=float(sys.argv[1]); print(f'{n/1e9:.2f} G' if n >= 1e9 else f'{n/1e6:.1f} M')" "$1"; }
 
 lap=$(ir lap lap --speed-kph 30 --json)
+# Per 2 ms of simulated time (the step the lap target was set at; laps now take 5 ms steps).
 steps=$(python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(round(d['sim_time_s']/2e-3))" "$work/lap.out")
 quasi=$(ir quasi quasi --json)
 compare=$(ir compare compare --json)
@@ -45,7 +46,7 @@ echo "tracksim: $TRACKSIM ($(cd "$(dirname "$0")/.." && git describe --always --
 echo
 echo "| command | instructions (Ir) | target |"
 echo "|---|---|---|"
-echo "| \`tracksim lap --speed-kph 30 --json\` ($steps steps) | $(fmt "$lap") ($((lap / steps)) per step) | <= 200 M, <= 1,200 per step |"
+echo "| \`tracksim lap --speed-kph 30 --json\` ($steps x 2 ms simulated) | $(fmt "$lap") ($((lap / steps)) per 2 ms simulated) | <= 200 M, <= 1,200 per 2 ms |"
 echo "| \`tracksim quasi --json\` (8 targets) | $(fmt "$quasi") | <= 150 M |"
 echo "| \`tracksim compare --json\` (8 laps + quasi) | $(fmt "$compare") | <= 1.8 G |"
 echo "| bare \`tracksim\` (munson.rrd) / \`tracksim compare\` | $(fmt "$bare") / $(fmt "$plain") = $(python3 -c "print(f'{$bare/$plain:.2f}')")x | <= 1.3x |"
