@@ -11,13 +11,13 @@ use drivers::path::{wrap_angle, PathPoint, Projection};
 
 /// Half-width of the local projection search around the hint, in segments. A vehicle moves less
 /// than a metre per driver update (18 m/s at 10 ms is 0.18 m), so the true station is within a
-/// segment or two of the last update's; 4 leaves room for a hint a few updates old, and a
-/// staler one slides the window.
-pub const PROJECT_WINDOW_SEGMENTS: usize = 4;
+/// segment or two of the last update's; 5 leaves room for a hint a few metres off (a caller's
+/// guess near a loop's seam, say), and a staler one slides the window.
+pub const PROJECT_WINDOW_SEGMENTS: usize = 5;
 
 /// How many times the local window may slide when the best segment lies on its edge (the pose
 /// moved further than the window since the hint): each slide moves it by up to
-/// [`PROJECT_WINDOW_SEGMENTS`], so a hint up to 40 segments stale is found. After that the local
+/// [`PROJECT_WINDOW_SEGMENTS`], so a hint up to 45 segments stale is found. After that the local
 /// answer stands; the cost stays bounded by
 /// `(2 * PROJECT_WINDOW_SEGMENTS + 1) * (1 + PROJECT_MAX_SLIDES)` segments.
 pub const PROJECT_MAX_SLIDES: usize = 9;
