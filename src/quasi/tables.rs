@@ -49,19 +49,42 @@ pub struct TableResolution {
     pub speed_step_mps: f64,
     /// Grade nodes.
     pub grades: usize,
-    /// Curvature nodes.
+    /// Curvature nodes, at least: a course that curves more gets more, so that no curvature
+    /// cell is wider than `curvature_step_max_per_m`.
     pub curvatures: usize,
+    /// Widest curvature cell, 1/m. The steering share of the fuel is a few per cent of the fuel
+    /// rate and grows faster than linearly with curvature, so linear interpolation across a wide
+    /// cell overstates it: a course whose tightest turn sets the axis's reach must not coarsen
+    /// the cells its gentle turns fall in (docs/model.md, "Table resolution").
+    pub curvature_step_max_per_m: f64,
 }
 
 impl Default for TableResolution {
     /// 0.5 m/s (1.8 km/h) speed steps, 7 grades, 11 curvatures: interpolation errors below 1 %
-    /// of the fuel rate against exact steady points (tests/quasi_tables.rs).
+    /// of the fuel rate against exact steady points (tests/quasi_tables.rs). Curvature cells of
+    /// at most 0.004 1/m (the Munson stand-in's own 11 nodes up to its 25.4 m switchback are
+    /// 0.0039 1/m apart): the steering delta of that course is then within 0.02 points of an
+    /// eight times finer axis at 15-35 km/h, and within 0.11 at 40-50 km/h (tests/quasi_tables.rs).
     fn default() -> Self {
         Self {
             speed_step_mps: 0.5,
             grades: 7,
             curvatures: 11,
+            curvature_step_max_per_m: 0.004,
         }
+    }
+}
+
+impl TableResolution {
+    /// Curvature nodes of an axis from straight running to `k_max` (1/m, > 0): `curvatures`, or
+    /// more where that would make a cell wider than `curvature_step_max_per_m`.
+    pub fn curvature_nodes(&self, k_max: f64) -> usize {
+        let by_step = if self.curvature_step_max_per_m > 0.0 {
+            (k_max / self.curvature_step_max_per_m).ceil() as usize + 1
+        } else {
+            0
+        };
+        self.curvatures.max(by_step).max(2)
     }
 }
 
@@ -79,7 +102,7 @@ impl TableAxes {
         let nv = ((v_max_mps / res.speed_step_mps).ceil() as usize).max(1);
         let grades = if g_hi > g_lo { res.grades.max(2) } else { 1 };
         let curvatures = if k_max > 0.0 {
-            res.curvatures.max(2)
+            res.curvature_nodes(k_max)
         } else {
             1
         };
@@ -98,7 +121,7 @@ impl TableAxes {
         Self {
             speed_mps: self.speed_mps,
             grade: extend(self.grade, g_min, g_max, res.grades),
-            curvature_per_m: extend(self.curvature_per_m, 0.0, k_max, res.curvatures),
+            curvature_per_m: extend(self.curvature_per_m, 0.0, k_max, res.curvature_nodes(k_max)),
         }
     }
 
