@@ -88,7 +88,7 @@ fn bands_json_on_the_defaults_lists_every_band_with_its_nominal_inside() {
             "{p}"
         );
     }
-    for g in ["vehicle", "course", "driver"] {
+    for g in ["vehicle", "course", "driver", "curvature"] {
         assert!(ps.iter().any(|p| p["group"] == g), "no {g} band");
     }
 }

@@ -11,7 +11,8 @@ use crate::sim::files::driver_file::{PID_FOLLOWER_NAME, PID_FOLLOWER_TOML};
 /// What `tracksim bands --json` prints.
 #[derive(Debug, Clone, Serialize)]
 pub struct BandsReport {
-    /// Every band, vehicle file first, then course, then driver.
+    /// Every band, vehicle file first, then course, then driver, then the curvature group's
+    /// GPS-receiver noise (no file: `tracksim ensemble --vary curvature` draws it).
     pub parameters: Vec<Listed>,
 }
 
@@ -72,14 +73,14 @@ pub fn input_files(
 }
 
 /// Lists the bands of `vehicle`, `course` (a built-in name or a file path) and `driver` (`None`:
-/// the embedded path follower).
+/// the embedded path follower), and the curvature group's band.
 pub fn run(
     vehicle: &VehicleSource,
     course: &str,
     driver: Option<&Path>,
 ) -> anyhow::Result<BandsReport> {
     let files = input_files(vehicle, course, driver)?;
-    Ok(BandsReport {
-        parameters: list(&files)?,
-    })
+    let mut parameters = list(&files)?;
+    parameters.push(crate::ensemble::curvature::band());
+    Ok(BandsReport { parameters })
 }
