@@ -88,9 +88,17 @@ fn bands_are_listed_and_every_command_reads_the_files_as_before() {
         .as_array()
         .unwrap()
         .iter()
-        .filter(|x| x["group"] != "driver")
+        .filter(|x| x["group"] == "vehicle" || x["group"] == "course")
         .collect();
     assert_eq!(p.len(), 3, "{b}");
+    let gps: Vec<&Value> = b["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|x| x["group"] == "curvature")
+        .collect();
+    assert_eq!(gps.len(), 1, "{b}");
+    assert_eq!(gps[0]["name"], "gps_sigma_m");
     assert!(b["parameters"].as_array().unwrap().len() > 3);
     let mu = p
         .iter()
@@ -239,7 +247,8 @@ fn ensembles_are_deterministic_over_threads_and_shards() {
     }
     assert_eq!(r["paper"]["steer_delta_pct"], 11.2);
     let sens = one["sensitivity"].as_array().unwrap();
-    assert_eq!(sens.len(), 3 * 2 * 2, "3 bands x 2 outputs x 2 targets");
+    // the three test bands and, by default, the curvature group's GPS noise
+    assert_eq!(sens.len(), 4 * 2 * 2, "4 bands x 2 outputs x 2 targets");
     let t = &two["timing"];
     for k in ["wall_s", "samples_per_s", "parallel_efficiency"] {
         assert!(t[k].as_f64().unwrap() > 0.0, "{k}");
@@ -409,10 +418,10 @@ fn dynamic_ensembles_run_on_the_quasi_samples_deterministically_and_merge() {
         assert_ne!(r["no_steer"], r["steer"]);
     }
     assert_ne!(q, d, "the dynamic laps are not the quasi method");
-    // sensitivity: 3 bands x 2 outputs x 2 targets per method
+    // sensitivity: 4 bands (3 of the files, the GPS noise) x 2 outputs x 2 targets per method
     let sens = one["sensitivity"].as_array().unwrap();
-    assert_eq!(sens.len(), 2 * 3 * 2 * 2);
-    assert_eq!(sens.iter().filter(|s| s["method"] == "dynamic").count(), 12);
+    assert_eq!(sens.len(), 2 * 4 * 2 * 2);
+    assert_eq!(sens.iter().filter(|s| s["method"] == "dynamic").count(), 16);
     // the quasi method on the same design points gives the quasi-only run's numbers
     let quasi = json(&run(&["--method", "quasi"]));
     assert_eq!(quasi["rows"].as_array().unwrap(), &q);

@@ -51,6 +51,8 @@ def main() -> None:
     ap.add_argument("--samples", type=int, default=32)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--speeds", default="15,30,45", help="target speeds, km/h")
+    ap.add_argument("--vary", default="vehicle,course",
+                    help="groups of bands that vary (the figures in docs/python.md vary these two)")
     ap.add_argument("--shards", type=int, default=None, help="Dask tasks (default: 4 per worker)")
     a = ap.parse_args()
     speeds = [float(s) for s in a.speeds.split(",")]
@@ -72,7 +74,7 @@ def main() -> None:
         t = time.perf_counter()
         out = subprocess.run(
             [a.bin, "ensemble", "--samples", str(a.samples), "--seed", str(a.seed),
-             "--speeds", a.speeds, "--threads", "2", "--json"],
+             "--speeds", a.speeds, "--vary", a.vary, "--threads", "2", "--json"],
             capture_output=True, text=True, check=True,
         )
         wall = time.perf_counter() - t
@@ -85,7 +87,8 @@ def main() -> None:
         c = cluster_cpu()
         t = time.perf_counter()
         rep = tracksim.dask.ensemble(
-            client, samples=a.samples, seed=a.seed, speeds=speeds, shards=a.shards
+            client, samples=a.samples, seed=a.seed, speeds=speeds, shards=a.shards,
+            vary=a.vary.split(","),
         )
         wall = time.perf_counter() - t
         cpu_per_sample.setdefault("dask", []).append((cluster_cpu() - c) / a.samples)
@@ -94,7 +97,8 @@ def main() -> None:
     cpu_per_sample = {}
 
     # warm up: the workers import tracksim, the page cache holds the binary
-    tracksim.dask.ensemble(client, samples=2, seed=a.seed, speeds=speeds[:1])
+    tracksim.dask.ensemble(client, samples=2, seed=a.seed, speeds=speeds[:1],
+                           vary=a.vary.split(","))
     subprocess.run([a.bin, "bands"], capture_output=True, check=True)
     cpu_per_sample.clear()
 

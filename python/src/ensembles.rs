@@ -35,7 +35,7 @@ pub fn bands(
 /// `shard`, the `tracksim ensemble --json` report; with `shard` = (I, N), the samples file of
 /// shard I of N (what `--shard I/N --out FILE` writes).
 #[pyfunction]
-#[pyo3(signature = (vehicle, samples, seed, speeds_kph, method="quasi", course="munson", direction=None, vary=vec!["vehicle".to_string(), "course".to_string()], shard=None, threads=None))]
+#[pyo3(signature = (vehicle, samples, seed, speeds_kph, method="quasi", course="munson", direction=None, vary=jobs::ensemble::GROUPS.iter().map(|g| g.to_string()).collect(), shard=None, threads=None, driver=None, course_descriptor=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn ensemble(
     py: Python<'_>,
@@ -49,6 +49,8 @@ pub fn ensemble(
     vary: Vec<String>,
     shard: Option<(usize, usize)>,
     threads: Option<usize>,
+    driver: Option<std::path::PathBuf>,
+    course_descriptor: Option<std::path::PathBuf>,
 ) -> PyResult<String> {
     jobs::inputs::check_speeds(&speeds_kph).map_err(input)?;
     let method = Method::parse(method).map_err(input)?;
@@ -66,13 +68,13 @@ pub fn ensemble(
         method,
         course: course.to_string(),
         direction: parse_direction(direction)?,
-        course_descriptor: None,
+        course_descriptor,
         vary,
         targets_kph: speeds_kph,
         shard,
         threads,
         progress: false,
-        driver: None,
+        driver,
     };
     let source = vehicle.source.clone();
     let text = py

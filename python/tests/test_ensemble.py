@@ -96,7 +96,10 @@ def test_ensemble_equals_the_command(cli_ensemble, banded):
     assert_same(py, cli_ensemble)
     assert py["samples"] == SAMPLES and py["succeeded"] == SAMPLES
     assert [r["target_kph"] for r in py["rows"]] == list(SPEEDS)
-    assert len(py["parameters"]) == 3
+    # the three test bands and, by default, the curvature group's GPS noise
+    assert len(py["parameters"]) == 4
+    assert py["parameters"][-1]["name"] == "gps_sigma_m"
+    assert py["vary"] == ["vehicle", "course", "curvature"]
     assert py["timing"]["threads"] == 1 and py["timing"]["samples_per_s"] > 0.0
     d = py["rows"][1]["steer_delta_pct"]
     assert d["p5"] < d["p95"], "the bands move the steering delta"
@@ -128,6 +131,34 @@ def test_shards_merge_into_the_one_run(cli, cli_ensemble, banded, tmp_path):
     assert "seed" in str(e.value) and "other.json" in str(e.value)
     with pytest.raises(tracksim.InputError, match="not an ensemble samples file"):
         tracksim.ensemble_merge(["{}"])
+
+
+def test_a_descriptor_ensemble_equals_the_command(cli_json):
+    desc = REPO / "courses" / "munson-like.toml"
+    kw = dict(samples=2, seed=SEED, speeds=(15.0,), vary=["course"], threads=1)
+    py = tracksim.ensemble(**kw, course_descriptor=desc)
+    cli = cli_json("ensemble", "--course-descriptor", desc, "--samples", 2, "--seed", SEED,
+                   "--speeds", 15, "--vary", "course", "--threads", 1)
+    assert_same(py, cli)
+    assert py != tracksim.ensemble(**kw), "the generated courses are not Munson"
+
+
+def test_a_dynamic_ensemble_drives_with_the_given_driver(cli_json, tmp_path):
+    # the embedded driver with a planned lateral acceleration of 0.3 g instead of its own
+    text = (REPO / "drivers" / "pid-follower.toml").read_text()
+    line = next(x for x in text.splitlines() if x.startswith("lateral_accel_max_g"))
+    drv = tmp_path / "driver.toml"
+    drv.write_text(text.replace(line, "lateral_accel_max_g = 0.3 # test value"))
+    kw = dict(samples=2, seed=SEED, speeds=(40.0,), method="dynamic", vary=["vehicle"],
+              threads=1)
+    py = tracksim.ensemble(**kw, driver=drv)
+    cli = cli_json("ensemble", "--driver", drv, "--method", "dynamic", "--samples", 2,
+                   "--seed", SEED, "--speeds", 40, "--vary", "vehicle", "--threads", 1)
+    assert_same(py, cli)
+    assert py["succeeded"] == 2, py["failures"]
+    default = tracksim.ensemble(**kw)
+    slow, own = py["rows"][0]["steer"], default["rows"][0]["steer"]
+    assert slow["avg_speed_kph"]["p50"] < own["avg_speed_kph"]["p50"], (slow, own)
 
 
 @pytest.mark.parametrize(

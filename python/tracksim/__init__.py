@@ -280,7 +280,7 @@ def compare(
 
 
 #: The groups of bands an ensemble varies by default (``--vary``).
-DEFAULT_VARY = ("vehicle", "course")
+DEFAULT_VARY = ("vehicle", "course", "curvature")
 
 
 def _course_source(course: Union[PathLike, Course]) -> str:
@@ -343,6 +343,8 @@ def ensemble(
     *,
     vehicle: Optional[Vehicle] = None,
     direction: Optional[str] = None,
+    driver: Union[None, PathLike, Driver] = None,
+    course_descriptor: Optional[PathLike] = None,
 ) -> Union[Dict[str, Any], str]:
     """Table 1 as bands, as ``tracksim ensemble --json``: the quasi-dynamic method, the
     dynamic laps with the PID driver, or both, over a scrambled Sobol sample of ``samples`` points (N; a power of two stratifies every band
@@ -360,9 +362,14 @@ def ensemble(
     ``method`` is ``"quasi"``, ``"dynamic"`` (per target a standing-start lap of the course
     and one of the course straightened, the no-steer reference) or ``"both"``;
     ``course`` a built-in name, a segment-TOML file or a :class:`Course`; ``vary`` the groups
-    of bands that vary (``"vehicle"``, ``"course"``); ``threads`` defaults to all cores and
-    does not change the numbers; ``vehicle`` defaults to the embedded Bradley; ``direction``
-    (``"cw"``/``"ccw"``) turns the loop round.
+    of bands that vary (``"vehicle"``, ``"course"``, ``"curvature"``: the GPS noise per
+    horizontal axis, each sample's course GPS-sampled and refitted; default all three);
+    ``threads`` defaults to all cores and does not change the numbers; ``vehicle`` defaults to
+    the embedded Bradley; ``direction`` (``"cw"``/``"ccw"``) turns the loop round; ``driver``
+    (a driver file or :class:`Driver`, default the embedded ``drivers/pid-follower.toml``)
+    drives the dynamic laps; ``course_descriptor`` (a descriptor file, as ``tracksim course
+    generate`` reads) gives each sample a course generated from it (seed ``seed``, stream the
+    sample index) instead of ``course``.
 
     With ``shard`` = ``(I, N)`` or ``"I/N"`` only shard I of N runs (the samples split in N
     contiguous parts) and the result is that shard's samples file as JSON text (what
@@ -380,6 +387,8 @@ def ensemble(
         vary=[str(v) for v in vary],
         shard=_shard(shard),
         threads=threads,
+        driver=_driver_path(driver),
+        course_descriptor=_fspath(course_descriptor),
     )
     return out if shard is not None else json.loads(out)
 

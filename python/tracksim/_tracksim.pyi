@@ -119,13 +119,15 @@ def ensemble(
     method: str = "quasi",
     course: str = "munson",
     direction: Optional[str] = None,
-    vary: Sequence[str] = ("vehicle", "course"),
+    vary: Sequence[str] = ("vehicle", "course", "curvature"),
     shard: Optional[Tuple[int, int]] = None,
     threads: Optional[int] = None,
+    driver: Optional[str] = None,
+    course_descriptor: Optional[str] = None,
 ) -> str:
     """``samples`` samples of seed ``seed`` at ``speeds_kph`` (km/h): the
     ``tracksim ensemble --json`` report as JSON text; with ``shard`` = (I, N), shard I's
-    samples file text instead."""
+    samples file text instead. ``driver`` and ``course_descriptor`` are file paths."""
 def ensemble_merge(shards: Sequence[Tuple[str, str]]) -> str:
     """Merges (name, samples file text) pairs into the ``tracksim ensemble merge --json``
     report (JSON text)."""

@@ -98,10 +98,11 @@ pub struct RunArgs {
     pub course_descriptor: Option<PathBuf>,
     /// Which groups of bands vary, comma-separated: vehicle, course, curvature (the GPS noise
     /// per horizontal axis, 0-2 m: each sample's course GPS-sampled with it and refitted).
+    /// Default: all three.
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "vehicle,course",
+        default_value = "vehicle,course,curvature",
         value_name = "GROUP,..."
     )]
     pub vary: Vec<String>,

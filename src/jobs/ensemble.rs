@@ -66,7 +66,7 @@ impl EnsembleOptions {
             course: "munson".into(),
             direction: None,
             course_descriptor: None,
-            vary: vec!["vehicle".into(), "course".into()],
+            vary: GROUPS.iter().map(|g| g.to_string()).collect(),
             targets_kph,
             shard: Shard::WHOLE,
             threads: None,
