@@ -43,6 +43,8 @@ def _run_shard(
     vehicle: Optional[tracksim.Vehicle],
     direction: Optional[str],
     threads: int,
+    driver: Optional[str] = None,
+    course_descriptor: Optional[str] = None,
 ) -> str:
     """One shard on a worker: its samples file text."""
     return tracksim.ensemble(
@@ -56,6 +58,8 @@ def _run_shard(
         threads=threads,
         vehicle=vehicle,
         direction=direction,
+        driver=driver,
+        course_descriptor=course_descriptor,
     )
 
 
@@ -79,10 +83,14 @@ def ensemble(
     direction: Optional[str] = None,
     shards: Optional[int] = None,
     threads_per_task: int = 1,
+    driver: Optional[Union[str, "os.PathLike[str]", tracksim.Driver]] = None,
+    course_descriptor: Optional[Union[str, "os.PathLike[str]"]] = None,
 ) -> Dict[str, Any]:
     """:func:`tracksim.ensemble` on the workers of ``client``: ``samples`` samples (N) of design
     seed ``seed`` at each target speed in ``speeds`` (km/h), split into ``shards`` tasks
     (default :func:`default_shards`), each run with ``threads_per_task`` threads on a worker.
+    ``driver`` and ``course_descriptor`` are as for :func:`tracksim.ensemble`; the workers open
+    them by path, so on a cluster of several machines they must lie on a shared file system.
 
     Returns the report of ``tracksim ensemble --json`` with the same numbers as the command with
     the same seed and N; its ``timing`` holds this run's ``wall_s`` (s, submit to merge),
@@ -109,6 +117,8 @@ def ensemble(
         vehicle=vehicle,
         direction=direction,
         threads=int(threads_per_task),
+        driver=tracksim._driver_path(driver),
+        course_descriptor=tracksim._fspath(course_descriptor),
         pure=False,
     )
     texts = client.gather(futures)
