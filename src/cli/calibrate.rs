@@ -79,10 +79,12 @@ struct ParamReport {
     fitted: f64,
 }
 
+/// The note written next to a calibrated value: what it was fitted against, its source tag
+/// (so the value keeps resolving in docs/sources.md after a refit) and the prior file.
 fn comment(p: &Param, prior: &str) -> String {
     format!(
-        "calibrated: against {} (tracksim calibrate); prior: {prior}",
-        p.against
+        "calibrated: against {} (tracksim calibrate) [@{}]; prior: {prior}",
+        p.against, p.tag
     )
 }
 
@@ -640,12 +642,15 @@ mod tests {
     }
 
     #[test]
-    fn the_note_names_the_prior_file() {
-        let c = comment(&PARAMS[2], "calibration/prior.toml");
-        assert!(
-            c.starts_with("calibrated: against Table 1")
-                && c.ends_with("; prior: calibration/prior.toml"),
-            "{c}"
-        );
+    fn the_note_names_the_prior_file_and_carries_the_source_tag() {
+        for p in &PARAMS {
+            let c = comment(p, "calibration/prior.toml");
+            assert!(
+                c.starts_with("calibrated: against Table 1")
+                    && c.contains(&format!("[@{}]", p.tag))
+                    && c.ends_with("; prior: calibration/prior.toml"),
+                "{c}"
+            );
+        }
     }
 }
