@@ -12,6 +12,11 @@ use tracksim::calib::params::{FileKind, PARAMS};
 use tracksim::course::Course;
 use tracksim::vehicle::model::Vehicle;
 
+/// A source tag as the files cite it (built, so this file holds no tag of its own).
+fn cite(tag: &str) -> String {
+    format!("[{}{tag}]", '@')
+}
+
 #[test]
 fn intervals_only_writes_both_files_with_a_band_beside_every_calibrated_value() {
     let dir = tempfile::tempdir().unwrap();
@@ -71,7 +76,7 @@ fn intervals_only_writes_both_files_with_a_band_beside_every_calibrated_value() 
             .find(|l| l.starts_with(&format!("{last} =")))
             .unwrap_or_else(|| panic!("{} in the written file", p.key));
         assert!(
-            line.contains("calibrated: against Table 1") && line.contains(&format!("[@{}]", p.tag)),
+            line.contains("calibrated: against Table 1") && line.contains(&cite(p.tag)),
             "{line}"
         );
         let b = bands

@@ -35,7 +35,7 @@ pub fn bands(
 /// `shard`, the `tracksim ensemble --json` report; with `shard` = (I, N), the samples file of
 /// shard I of N (what `--shard I/N --out FILE` writes).
 #[pyfunction]
-#[pyo3(signature = (vehicle, samples, seed, speeds_kph, method="quasi", course="munson", direction=None, vary=jobs::ensemble::GROUPS.iter().map(|g| g.to_string()).collect(), shard=None, threads=None, driver=None, course_descriptor=None))]
+#[pyo3(signature = (vehicle, samples, seed, speeds_kph, method="quasi", course="munson", direction=None, vary=jobs::ensemble::GROUPS.iter().map(|g| g.to_string()).collect(), shard=None, threads=None, driver=None, course_descriptor=None, condition_speeds=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn ensemble(
     py: Python<'_>,
@@ -51,6 +51,7 @@ pub fn ensemble(
     threads: Option<usize>,
     driver: Option<std::path::PathBuf>,
     course_descriptor: Option<std::path::PathBuf>,
+    condition_speeds: Option<f64>,
 ) -> PyResult<String> {
     jobs::inputs::check_speeds(&speeds_kph).map_err(input)?;
     let method = Method::parse(method).map_err(input)?;
@@ -81,10 +82,11 @@ pub fn ensemble(
         .detach(|| -> anyhow::Result<String> {
             let run = jobs::ensemble::run(&source, &opts)?;
             if whole {
-                Ok(serde_json::to_string(&jobs::ensemble::report(
+                Ok(serde_json::to_string(&report(
                     run.file,
                     Some(run.timing),
-                ))?)
+                    condition_speeds,
+                )?)?)
             } else {
                 jobs::ensemble::samples_text(&run.file)
             }
@@ -93,16 +95,36 @@ pub fn ensemble(
     Ok(text)
 }
 
+/// The report of `file`, conditioned on Table 1's speed columns within `condition_speeds` %
+/// when given (as `--condition-speeds`).
+fn report(
+    file: tracksim::ensemble::samples_file::SamplesFile,
+    timing: Option<jobs::ensemble::Timing>,
+    condition_speeds: Option<f64>,
+) -> anyhow::Result<jobs::ensemble::EnsembleReport> {
+    Ok(match condition_speeds {
+        None => jobs::ensemble::report(file, timing),
+        Some(tol) => jobs::ensemble::report_conditioned(file, timing, tol)?,
+    })
+}
+
 /// Merges shards given as (name used in errors, samples file text) into the whole run's
 /// `tracksim ensemble merge --json` report.
 #[pyfunction]
-pub fn ensemble_merge(py: Python<'_>, shards: Vec<(String, String)>) -> PyResult<String> {
+#[pyo3(signature = (shards, condition_speeds=None))]
+pub fn ensemble_merge(
+    py: Python<'_>,
+    shards: Vec<(String, String)>,
+    condition_speeds: Option<f64>,
+) -> PyResult<String> {
     let text = py
         .detach(|| -> anyhow::Result<String> {
             let merged = jobs::ensemble::merge_texts(&shards)?;
-            Ok(serde_json::to_string(&jobs::ensemble::report(
-                merged, None,
-            ))?)
+            Ok(serde_json::to_string(&report(
+                merged,
+                None,
+                condition_speeds,
+            )?)?)
         })
         .map_err(to_py)?;
     Ok(text)

@@ -133,6 +133,17 @@ def test_shards_merge_into_the_one_run(cli, cli_ensemble, banded, tmp_path):
         tracksim.ensemble_merge(["{}"])
 
 
+def test_a_conditioned_ensemble_equals_the_command(cli_json, banded):
+    py = tracksim.ensemble(**run_args(banded), threads=1, condition_speeds=3.0)
+    assert_same(py, cli_json(*cli_args(banded, "--condition-speeds", 3, "--threads", 1)))
+    c = py["conditioning"]
+    assert c["tolerance_pct"] == 3.0 and c["accepted"] <= c["judged"] == SAMPLES, c
+    texts = [tracksim.ensemble(**run_args(banded), shard=(i, 2), threads=1) for i in (1, 2)]
+    assert_same(tracksim.ensemble_merge(texts, condition_speeds=3.0), py)
+    with pytest.raises(tracksim.Error, match="--condition-speeds"):
+        tracksim.ensemble(**run_args(banded), condition_speeds=0.0)
+
+
 def test_a_descriptor_ensemble_equals_the_command(cli_json):
     desc = REPO / "courses" / "munson-like.toml"
     kw = dict(samples=2, seed=SEED, speeds=(15.0,), vary=["course"], threads=1)

@@ -345,6 +345,7 @@ def ensemble(
     direction: Optional[str] = None,
     driver: Union[None, PathLike, Driver] = None,
     course_descriptor: Optional[PathLike] = None,
+    condition_speeds: Optional[float] = None,
 ) -> Union[Dict[str, Any], str]:
     """Table 1 as bands, as ``tracksim ensemble --json``: the quasi-dynamic method, the
     dynamic laps with the PID driver, or both, over a scrambled Sobol sample of ``samples`` points (N; a power of two stratifies every band
@@ -369,7 +370,9 @@ def ensemble(
     (a driver file or :class:`Driver`, default the embedded ``drivers/pid-follower.toml``)
     drives the dynamic laps; ``course_descriptor`` (a descriptor file, as ``tracksim course
     generate`` reads) gives each sample a course generated from it (seed ``seed``, stream the
-    sample index) instead of ``course``.
+    sample index) instead of ``course``; ``condition_speeds`` (%, as ``--condition-speeds``)
+    keeps only the samples whose quasi-dynamic average speeds meet Table 1's within that many
+    per cent and says so in ``conditioning``.
 
     With ``shard`` = ``(I, N)`` or ``"I/N"`` only shard I of N runs (the samples split in N
     contiguous parts) and the result is that shard's samples file as JSON text (what
@@ -389,11 +392,15 @@ def ensemble(
         threads=threads,
         driver=_driver_path(driver),
         course_descriptor=_fspath(course_descriptor),
+        condition_speeds=None if condition_speeds is None else float(condition_speeds),
     )
     return out if shard is not None else json.loads(out)
 
 
-def ensemble_merge(shards: Sequence[Union[str, bytes, "os.PathLike[str]"]]) -> Dict[str, Any]:
+def ensemble_merge(
+    shards: Sequence[Union[str, bytes, "os.PathLike[str]"]],
+    condition_speeds: Optional[float] = None,
+) -> Dict[str, Any]:
     """Merge shards of one ensemble run into its report, as
     ``tracksim ensemble merge FILE... --json`` (``timing`` is ``None``): the same numbers as
     the one run with the same seed and N.
@@ -402,6 +409,7 @@ def ensemble_merge(shards: Sequence[Union[str, bytes, "os.PathLike[str]"]]) -> D
     in shard mode) or the path of a samples file (an :class:`os.PathLike`, e.g.
     :class:`pathlib.Path`). Raises :class:`InputError` when the shards come from different
     runs, a sample is missing or held twice, or a text is not a samples file.
+    ``condition_speeds`` is as for :func:`ensemble`.
     """
     named: List[Tuple[str, str]] = []
     for k, s in enumerate(shards):
@@ -416,4 +424,5 @@ def ensemble_merge(shards: Sequence[Union[str, bytes, "os.PathLike[str]"]]) -> D
                     named.append((path, f.read()))
             except OSError as e:
                 raise InputError(f"{path}: cannot read: {e.strerror}") from None
-    return json.loads(_tracksim.ensemble_merge(named))
+    cond = None if condition_speeds is None else float(condition_speeds)
+    return json.loads(_tracksim.ensemble_merge(named, cond))

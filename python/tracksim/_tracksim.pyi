@@ -124,10 +124,13 @@ def ensemble(
     threads: Optional[int] = None,
     driver: Optional[str] = None,
     course_descriptor: Optional[str] = None,
+    condition_speeds: Optional[float] = None,
 ) -> str:
     """``samples`` samples of seed ``seed`` at ``speeds_kph`` (km/h): the
     ``tracksim ensemble --json`` report as JSON text; with ``shard`` = (I, N), shard I's
     samples file text instead. ``driver`` and ``course_descriptor`` are file paths."""
-def ensemble_merge(shards: Sequence[Tuple[str, str]]) -> str:
+def ensemble_merge(
+    shards: Sequence[Tuple[str, str]], condition_speeds: Optional[float] = None
+) -> str:
     """Merges (name, samples file text) pairs into the ``tracksim ensemble merge --json``
     report (JSON text)."""

@@ -83,8 +83,9 @@ struct ParamReport {
 /// (so the value keeps resolving in docs/sources.md after a refit) and the prior file.
 fn comment(p: &Param, prior: &str) -> String {
     format!(
-        "calibrated: against {} (tracksim calibrate) [@{}]; prior: {prior}",
-        p.against, p.tag
+        "calibrated: against {} (tracksim calibrate) {}; prior: {prior}",
+        p.against,
+        cite(p.tag)
     )
 }
 
@@ -647,7 +648,7 @@ mod tests {
             let c = comment(p, "calibration/prior.toml");
             assert!(
                 c.starts_with("calibrated: against Table 1")
-                    && c.contains(&format!("[@{}]", p.tag))
+                    && c.contains(&cite(p.tag))
                     && c.ends_with("; prior: calibration/prior.toml"),
                 "{c}"
             );

@@ -10,6 +10,7 @@ use super::course_arg::{parse_speeds, CourseArgs, DirectionChoice, Speeds, TABLE
 use super::{print_json, VehicleSource};
 use crate::course::Direction;
 use crate::ensemble::attribution::{paper_mean_delta_pct, Attribution};
+use crate::ensemble::condition::Conditioning;
 use crate::ensemble::samples_file::{SamplesFile, Shard};
 use crate::ensemble::stats::Band3;
 use crate::ensemble::summary::{ranking, BandRow, SensitivityEntry};
@@ -71,6 +72,12 @@ pub struct MergeArgs {
     /// Write the fan and tornado charts (PNG) into this folder.
     #[arg(long, value_name = "DIR")]
     pub plots: Option<PathBuf>,
+    /// Keep only the samples whose quasi-dynamic average speeds, without and with steering, are
+    /// within PCT percent of Table 1's speed columns at every Table 1 target of the run
+    /// (rejection sampling: the bands given the measured speeds; the fuel columns stay
+    /// predictions). The report's `conditioning` says how many were kept.
+    #[arg(long, value_name = "PCT")]
+    pub condition_speeds: Option<f64>,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -132,6 +139,12 @@ pub struct RunArgs {
     /// quasi runs of 5 targets per suspect). Not with --shard.
     #[arg(long)]
     pub attribution: bool,
+    /// Keep only the samples whose quasi-dynamic average speeds, without and with steering, are
+    /// within PCT percent of Table 1's speed columns at every Table 1 target of the run
+    /// (rejection sampling: the bands given the measured speeds; the fuel columns stay
+    /// predictions). The report's `conditioning` says how many were kept.
+    #[arg(long, value_name = "PCT")]
+    pub condition_speeds: Option<f64>,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -178,6 +191,11 @@ fn run_ensemble(vehicle: &VehicleSource, a: &RunArgs) -> anyhow::Result<()> {
              --method quasi or both"
         );
     }
+    if shard != Shard::WHOLE && a.condition_speeds.is_some() {
+        anyhow::bail!(
+            "--condition-speeds applies to a whole run or a merge; a --shard writes every sample"
+        );
+    }
     if shard != Shard::WHOLE && a.out.is_none() {
         anyhow::bail!("--shard {}/{} needs --out FILE", shard.index, shard.count);
     }
@@ -221,6 +239,7 @@ fn run_ensemble(vehicle: &VehicleSource, a: &RunArgs) -> anyhow::Result<()> {
         run.file,
         Some(timing),
         attribution,
+        a.condition_speeds,
         a.plots.as_deref(),
         a.json,
         &run.course_name,
@@ -239,6 +258,7 @@ fn merge(m: &MergeArgs) -> anyhow::Result<()> {
         merged,
         None,
         None,
+        m.condition_speeds,
         m.plots.as_deref(),
         m.json,
         "merged shards",
@@ -249,14 +269,22 @@ fn report(
     file: SamplesFile,
     timing: Option<Timing>,
     attribution: Option<Vec<Attribution>>,
+    condition_speeds: Option<f64>,
     plots: Option<&Path>,
     json: bool,
     course: &str,
 ) -> anyhow::Result<()> {
-    let mut rep = job::report(file, timing);
+    let mut rep = match condition_speeds {
+        None => job::report(file, timing),
+        Some(tol) => job::report_conditioned(file, timing, tol)?,
+    };
     rep.attribution = attribution;
     if let Some(dir) = plots {
-        crate::plot::ensemble::write_ensemble_plots(dir, &rep.rows, &rep.sensitivity)?;
+        if rep.rows.is_empty() {
+            eprintln!("no sample meets the speed condition: no charts written");
+        } else {
+            crate::plot::ensemble::write_ensemble_plots(dir, &rep.rows, &rep.sensitivity)?;
+        }
     }
     if json {
         return print_json(&rep);
@@ -270,6 +298,9 @@ fn b3(b: &Band3, digits: usize) -> String {
 }
 
 fn print_table(rep: &EnsembleReport, course: &str) {
+    if let Some(c) = &rep.conditioning {
+        print_conditioning(c);
+    }
     for m in &rep.methods {
         let title = if m.method == Method::Dynamic.name() {
             "Dynamic ensemble (PID driver; W/O steer = the course straightened)"
@@ -371,6 +402,31 @@ fn print_method(
         ]);
     }
     println!("{t}");
+}
+
+fn print_conditioning(c: &Conditioning) {
+    println!(
+        "Conditioned on Table 1's average speeds (W/O and with steer, quasi method) within {} % \
+         at {} km/h: {} of {} samples kept",
+        c.tolerance_pct,
+        c.targets_kph
+            .iter()
+            .map(|t| t.to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+        c.accepted,
+        c.judged
+    );
+    if let (Some(i), Some(e)) = (c.closest_index, c.closest_max_error_pct) {
+        println!("  closest: sample {i}, largest speed error {e:.2} %");
+    }
+    for (k, t) in c.targets_kph.iter().enumerate() {
+        let (n, s) = (c.no_steer_error_range_pct[k], c.steer_error_range_pct[k]);
+        println!(
+            "  {t:>4} km/h: W/O-steer speed {:+.2} .. {:+.2} %, with steer {:+.2} .. {:+.2} % of the paper's",
+            n[0], n[1], s[0], s[1]
+        );
+    }
 }
 
 fn print_attribution(att: &[Attribution]) {

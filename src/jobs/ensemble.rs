@@ -13,6 +13,7 @@ use crate::bands::list::{FileText, Group, Listed};
 use crate::cli::VehicleSource;
 use crate::course::Direction;
 use crate::ensemble::attribution::{attribute, Attribution, TARGETS_KPH};
+use crate::ensemble::condition::{condition, Conditioning};
 use crate::ensemble::design;
 use crate::ensemble::evaluate::{sample, SampleResult, Setup};
 use crate::ensemble::samples_file::{self, digest, Header, SamplesFile, Shard, FORMAT};
@@ -146,6 +147,9 @@ pub struct EnsembleReport {
     /// Per suspect, the value that meets the paper's mean steering delta at 15-35 km/h
     /// (`null` unless asked for, [`attribution`]).
     pub attribution: Option<Vec<Attribution>>,
+    /// The condition on Table 1's speed columns the rows and indices are taken under (`null`
+    /// when every sample counts, the default).
+    pub conditioning: Option<Conditioning>,
     /// Wall time (`null` for a merge).
     pub timing: Option<Timing>,
 }
@@ -342,6 +346,35 @@ fn method_of(file: &SamplesFile) -> Method {
 /// The report of a whole run's (or merged shards') samples: the bands per model and target, the
 /// sensitivity indices and the failures, with `timing` (`None` for a merge).
 pub fn report(file: SamplesFile, timing: Option<Timing>) -> EnsembleReport {
+    let results = file.results.clone();
+    summarise_report(file, &results, timing, None)
+}
+
+/// [`report`] over only the samples whose quasi-dynamic average speeds meet Table 1's speed
+/// columns within `tolerance_pct` at every Table 1 target of the run
+/// ([`crate::ensemble::condition`]); the report's `conditioning` says so and how many were
+/// kept. The failures are every sample's, kept or not.
+pub fn report_conditioned(
+    file: SamplesFile,
+    timing: Option<Timing>,
+    tolerance_pct: f64,
+) -> anyhow::Result<EnsembleReport> {
+    if !method_of(&file).runs(Method::Quasi) {
+        anyhow::bail!(
+            "--condition-speeds keeps the samples whose quasi-dynamic speeds meet Table 1's: the \
+             run needs --method quasi or both"
+        );
+    }
+    let (kept, c) = condition(&file.results, &file.header.targets_kph, tolerance_pct)?;
+    Ok(summarise_report(file, &kept, timing, Some(c)))
+}
+
+fn summarise_report(
+    file: SamplesFile,
+    kept: &[SampleResult],
+    timing: Option<Timing>,
+    conditioning: Option<Conditioning>,
+) -> EnsembleReport {
     let method = method_of(&file);
     let targets = &file.header.targets_kph;
     let mut rows = Vec::new();
@@ -349,13 +382,16 @@ pub fn report(file: SamplesFile, timing: Option<Timing>) -> EnsembleReport {
     let mut methods = Vec::new();
     let mut failures = Vec::new();
     for &model in method.models() {
-        let (r, s) = summarise(&file.parameters, targets, &file.results, model);
+        let (r, s) = if kept.is_empty() {
+            (Vec::new(), Vec::new())
+        } else {
+            summarise(&file.parameters, targets, kept, model)
+        };
         rows.extend(r);
         sensitivity.extend(s);
         methods.push(MethodSummary {
             method: model.name(),
-            succeeded: file
-                .results
+            succeeded: kept
                 .iter()
                 .filter(|r| r.ok(model, targets.len()).is_some())
                 .count(),
@@ -363,7 +399,7 @@ pub fn report(file: SamplesFile, timing: Option<Timing>) -> EnsembleReport {
                 file.header.seed,
                 file.parameters.len(),
                 targets,
-                &file.results,
+                kept,
                 &[],
                 model,
             ),
@@ -377,8 +413,7 @@ pub fn report(file: SamplesFile, timing: Option<Timing>) -> EnsembleReport {
         }));
     }
     failures.sort_by_key(|f| f.index);
-    let succeeded = file
-        .results
+    let succeeded = kept
         .iter()
         .filter(|r| {
             method
@@ -398,6 +433,7 @@ pub fn report(file: SamplesFile, timing: Option<Timing>) -> EnsembleReport {
         sensitivity,
         failures,
         attribution: None,
+        conditioning,
         timing,
     }
 }
