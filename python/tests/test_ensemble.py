@@ -212,6 +212,9 @@ def test_dask_local_cluster_equals_the_command(cli_ensemble, banded):
         # where the shards ran: every shard a task, on both worker processes
         ran = [t for t in stream.data if "_run_shard" in str(t.get("key"))]
         workers = {t["worker"] for t in ran}
+        conditioned = tracksim.dask.ensemble(client, **run_args(banded), condition_speeds=3.0)
+    assert conditioned["conditioning"]["tolerance_pct"] == 3.0
+    assert_same(conditioned, tracksim.ensemble(**run_args(banded), condition_speeds=3.0))
     assert_same(report, cli_ensemble)
     assert report["timing"]["shards"] == tracksim.dask.SHARDS_PER_THREAD * 2
     assert report["timing"]["threads"] == 2

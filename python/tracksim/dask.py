@@ -85,12 +85,14 @@ def ensemble(
     threads_per_task: int = 1,
     driver: Optional[Union[str, "os.PathLike[str]", tracksim.Driver]] = None,
     course_descriptor: Optional[Union[str, "os.PathLike[str]"]] = None,
+    condition_speeds: Optional[float] = None,
 ) -> Dict[str, Any]:
     """:func:`tracksim.ensemble` on the workers of ``client``: ``samples`` samples (N) of design
     seed ``seed`` at each target speed in ``speeds`` (km/h), split into ``shards`` tasks
     (default :func:`default_shards`), each run with ``threads_per_task`` threads on a worker.
     ``driver`` and ``course_descriptor`` are as for :func:`tracksim.ensemble`; the workers open
     them by path, so on a cluster of several machines they must lie on a shared file system.
+    ``condition_speeds`` (%, as ``--condition-speeds``) is applied when the shards are merged.
 
     Returns the report of ``tracksim ensemble --json`` with the same numbers as the command with
     the same seed and N; its ``timing`` holds this run's ``wall_s`` (s, submit to merge),
@@ -122,7 +124,7 @@ def ensemble(
         pure=False,
     )
     texts = client.gather(futures)
-    report = tracksim.ensemble_merge(texts)
+    report = tracksim.ensemble_merge(texts, condition_speeds=condition_speeds)
     wall = time.perf_counter() - t0
     report["timing"] = {
         "wall_s": wall,
