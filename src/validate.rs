@@ -128,8 +128,22 @@ impl<'a> Checker<'a> {
 
 /// Parses TOML text into `T`, naming `file` in the error (the TOML error carries line and column).
 /// Band keys (`NAME_band = { ... }`, see [`crate::bands`]) are checked and stripped first, so
-/// the spec structs never see them.
+/// the spec structs never see them. The text is parsed once where the bands can be removed from
+/// the parsed document ([`crate::bands::syntax::deserialize_without_bands`]); otherwise, and for
+/// every error, the stripped text is parsed again, so errors point into the file as written.
 pub fn parse_toml<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T, SpecError> {
+    if let Some(value) = crate::bands::syntax::deserialize_without_bands(file, text)? {
+        return Ok(value);
+    }
+    parse_stripped_toml(file, text)
+}
+
+/// [`parse_toml`] by stripping the bands from the text ([`crate::bands::syntax::strip`]) and
+/// parsing what is left.
+pub fn parse_stripped_toml<T: serde::de::DeserializeOwned>(
+    file: &str,
+    text: &str,
+) -> Result<T, SpecError> {
     let text = crate::bands::syntax::strip(file, text)?;
     toml::from_str(&text).map_err(|e| SpecError::Parse {
         file: file.to_string(),

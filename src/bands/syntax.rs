@@ -6,7 +6,8 @@
 use std::borrow::Cow;
 use std::ops::Range;
 
-use toml_edit::{ImDocument, Item, TableLike, Value};
+use serde::de::DeserializeOwned;
+use toml_edit::{DocumentMut, ImDocument, Item, Table, TableLike, Value};
 
 use super::{Applies, Distribution, Parameter};
 use crate::validate::SpecError;
@@ -226,8 +227,16 @@ pub fn find(file: &str, text: &str) -> Result<Vec<Found>, SpecError> {
     let Ok(doc) = ImDocument::parse(text) else {
         return Ok(Vec::new());
     };
+    find_in(file, text, doc.as_table())
+}
+
+/// [`find`] on `root`, the parsed document of `text`.
+fn find_in(file: &str, text: &str, root: &Table) -> Result<Vec<Found>, SpecError> {
+    if !text.contains(BAND_SUFFIX) {
+        return Ok(Vec::new());
+    }
     let mut out = Vec::new();
-    walk(file, doc.as_table(), "", &mut out)?;
+    walk(file, root, "", &mut out)?;
     out.sort_by_key(|f| f.span.start);
     Ok(out)
 }
@@ -256,6 +265,77 @@ pub fn strip<'a>(file: &str, text: &'a str) -> Result<Cow<'a, str>, SpecError> {
     Ok(Cow::Owned(
         String::from_utf8(bytes).expect("blanking whole key-value spans keeps UTF-8"),
     ))
+}
+
+/// `text` deserialised with its bands removed, from one parse: the same value as [`strip`]
+/// followed by `toml::from_str`, and the same band errors (checked first, by [`find`]'s walk).
+///
+/// `Ok(None)` where that one parse cannot stand for the two: text that is not TOML, a value
+/// that does not deserialise (so the caller's error, with its line and column, comes from the
+/// stripped text as before), or a band that stripping does not simply delete (one inside an
+/// inline table or a dotted key, or not alone on its lines).
+pub fn deserialize_without_bands<T: DeserializeOwned>(
+    file: &str,
+    text: &str,
+) -> Result<Option<T>, SpecError> {
+    let Ok(doc) = ImDocument::parse(text) else {
+        return Ok(None);
+    };
+    let found = find_in(file, text, doc.as_table())?;
+    if !found.iter().all(|f| alone_on_its_lines(text, &f.span)) {
+        return Ok(None);
+    }
+    let mut root = doc.into_table();
+    if remove_bands(&mut root) != Some(found.len()) {
+        return Ok(None);
+    }
+    Ok(toml_edit::de::from_document(DocumentMut::from(root)).ok())
+}
+
+/// Whether only blanks (and a comment after) share the lines of `span` in `text`: blanking
+/// such a key-value leaves lines of blanks, so the stripped text parses to the same document
+/// less that key.
+fn alone_on_its_lines(text: &str, span: &Range<usize>) -> bool {
+    let blank = |c: char| c == ' ' || c == '\t';
+    let (Some(before), Some(after)) = (text.get(..span.start), text.get(span.end..)) else {
+        return false;
+    };
+    let line_start = before.rsplit('\n').next().unwrap_or("");
+    let line_end = after.split('\n').next().unwrap_or("");
+    let rest = line_end.trim_start_matches(blank);
+    line_start.chars().all(blank) && (rest.is_empty() || rest == "\r" || rest.starts_with('#'))
+}
+
+/// Removes every band key (as [`walk`] finds them) from the standard tables and arrays of
+/// tables under `table`: the number removed, or `None` for a band in a dotted-key table. Bands
+/// inside values (inline tables, arrays) are not visited.
+fn remove_bands(table: &mut Table) -> Option<usize> {
+    let bands: Vec<String> = table
+        .iter()
+        .filter(|(k, item)| {
+            k.ends_with(BAND_SUFFIX) && item.as_value().and_then(Value::as_inline_table).is_some()
+        })
+        .map(|(k, _)| k.to_string())
+        .collect();
+    if !bands.is_empty() && table.is_dotted() {
+        return None;
+    }
+    for k in &bands {
+        table.remove(k);
+    }
+    let mut removed = bands.len();
+    for (_, item) in table.iter_mut() {
+        match item {
+            Item::Table(t) => removed += remove_bands(t)?,
+            Item::ArrayOfTables(a) => {
+                for t in a.iter_mut() {
+                    removed += remove_bands(t)?;
+                }
+            }
+            _ => {}
+        }
+    }
+    Some(removed)
 }
 
 #[cfg(test)]
@@ -306,6 +386,57 @@ efficiency_band = { low = 0.98, high = 0.995, name = "gear_eff", source = "estim
             strip("g.toml", "a = 1\n").unwrap(),
             Cow::Borrowed("a = 1\n")
         ));
+    }
+
+    /// The value `text` strips and parses to, the old way.
+    fn stripped_value(text: &str) -> Result<toml::Value, String> {
+        let s = strip("f.toml", text).map_err(|e| e.to_string())?;
+        toml::from_str(&s).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn one_parse_gives_the_stripped_value() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut texts: Vec<String> = [
+            "vehicles/bradley-m2a2.toml",
+            "courses/munson.toml",
+            "drivers/pid-follower.toml",
+            "calibration/prior.toml",
+        ]
+        .iter()
+        .map(|f| std::fs::read_to_string(root.join(f)).unwrap())
+        .collect();
+        texts.push(FIXTURE.to_string());
+        for text in &texts {
+            let one = deserialize_without_bands::<toml::Value>("f.toml", text).unwrap();
+            assert_eq!(one, Some(stripped_value(text).unwrap()));
+        }
+    }
+
+    #[test]
+    fn bands_stripping_does_not_simply_delete_take_the_stripped_text() {
+        for text in [
+            // in an inline table: the blanked text keeps a comma
+            "a = { x = 1.0, x_band = { low = 0.0, high = 2.0, source = \"s\" } }\n",
+            // in a dotted key
+            "[a]\nb.x = 1.0\nb.x_band = { low = 0.0, high = 2.0, source = \"s\" }\n",
+            // not TOML
+            "a = = 1\n",
+            // spelled with an escape: not seen as a band
+            "x = 1.0\n\"x\\u005fband\" = { low = 0.0, high = 2.0, source = \"s\" }\n",
+        ] {
+            match deserialize_without_bands::<toml::Value>("f.toml", text) {
+                Ok(None) => {}
+                Err(e) => assert_eq!(Err(e), strip("f.toml", text), "{text}"),
+                Ok(Some(v)) => panic!("{text} gave {v:?}"),
+            }
+        }
+        // a band error is the same either way
+        let text = "[a]\nx = 3.0\nx_band = { low = 0.0, high = 2.0, source = \"s\" }\n";
+        assert_eq!(
+            deserialize_without_bands::<toml::Value>("f.toml", text).unwrap_err(),
+            strip("f.toml", text).unwrap_err()
+        );
     }
 
     fn error(text: &str) -> String {
