@@ -159,6 +159,16 @@ fn walk(
     out: &mut Vec<Found>,
 ) -> Result<(), SpecError> {
     for (k, item) in node.iter() {
+        let nested = matches!(
+            item,
+            Item::Table(_)
+                | Item::ArrayOfTables(_)
+                | Item::Value(Value::InlineTable(_) | Value::Array(_))
+        );
+        if !nested && !k.ends_with(BAND_SUFFIX) {
+            // neither a band nor anything that can hold one (`walk_item` would find nothing)
+            continue;
+        }
         let path = join(prefix, k);
         if let Some(base) = k.strip_suffix(BAND_SUFFIX) {
             if let Some(band) = item.as_value().and_then(Value::as_inline_table) {

@@ -23,7 +23,7 @@ pub mod torque;
 use kinematics::{RangeKinematics, Ratios};
 use losses::{FixedLosses, HsuModel, LossBreakdown, RangeLosses};
 use network::{GearNetwork, INPUT};
-use range_map::RangeMap;
+use range_map::{RangeMap, PORTS};
 use spec::{ControlSpec, TransmissionSpec};
 use torque::IdealTorques;
 
@@ -288,6 +288,35 @@ impl Transmission {
             let lam = torque::reaction(row, ports);
             for &(node, coef) in &eq.terms {
                 node_t[node] += coef * lam;
+            }
+        }
+    }
+
+    /// [`Transmission::member_torques_into`] for `N` sets of port torques at once:
+    /// `ports[k][j]` is the torque at port `k` of set `j`, and `node_t[i][j]` (one entry per node,
+    /// overwritten) receives node `i`'s sum for set `j`. Each sum takes the same products in the
+    /// same order as the one-set form, so the results are bit-identical to it; the equations are
+    /// walked once for all sets. Allocation-free, for sweeps.
+    #[inline(always)] // compiled into the AVX sweep of `report::power_checks`
+    pub fn member_torques_sets_into<const N: usize>(
+        &self,
+        r: usize,
+        ports: &[[f64; N]; PORTS],
+        node_t: &mut [[f64; N]],
+    ) {
+        node_t.fill([0.0; N]);
+        for (eq, row) in self.network.range_equations(r).zip(&self.maps[r].reaction) {
+            // `torque::reaction` per set: row . ports, summed in port order.
+            let mut lam = ports[0].map(|p| row[0] * p);
+            for (a, port) in row.iter().zip(ports).skip(1) {
+                for (l, p) in lam.iter_mut().zip(port) {
+                    *l += a * p;
+                }
+            }
+            for &(node, coef) in &eq.terms {
+                for (t, l) in node_t[node].iter_mut().zip(&lam) {
+                    *t += coef * l;
+                }
             }
         }
     }

@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use super::controller::RangeSchedule;
+use super::range_map::PORTS;
 use super::{LossMode, Transmission};
 use crate::units::{mps_to_kph, rpm_to_radps};
 
@@ -63,6 +64,8 @@ const STEER_SWEEP: [f64; 5] = [-0.25, -0.1, 0.0, 0.1, 0.25];
 const TORQUE_SWEEP: [f64; 5] = [-30e3, -8e3, 1e3, 12e3, 40e3];
 /// Strokes per range for the power sweep.
 const STROKE_POINTS: usize = 9;
+/// Sprocket-torque pairs (left, right) per stroke pair in the power sweep.
+const TORQUE_PAIRS: usize = TORQUE_SWEEP.len() * TORQUE_SWEEP.len();
 
 /// Builds the report at engine speed `engine_rpm` with sprocket radius `sprocket_radius_m`;
 /// efficiencies are evaluated at input power `input_power_w` shared equally by the tracks, or at
@@ -193,12 +196,33 @@ pub fn shift_mismatch(t: &Transmission, w_e: f64) -> f64 {
 /// Largest relative lossless power error and node-equilibrium residual over a sweep of ranges,
 /// strokes, steer and sprocket torques.
 pub fn power_checks(t: &Transmission, w_e: f64) -> (f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::cpu::has_avx() {
+        // SAFETY: the CPU reported AVX.
+        return unsafe { power_checks_avx(t, w_e) };
+    }
+    power_sweep(t, w_e)
+}
+
+/// [`power_checks`] compiled for AVX (four values per instruction in the member-torque and
+/// residual loops, the same bits: see [`crate::cpu`]); the caller checks that the CPU has it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn power_checks_avx(t: &Transmission, w_e: f64) -> (f64, f64) {
+    power_sweep(t, w_e)
+}
+
+/// The sweep itself, inlined into both [`power_checks`] variants.
+#[inline(always)]
+fn power_sweep(t: &Transmission, w_e: f64) -> (f64, f64) {
     let lossless = t.clone().with_loss_mode(LossMode::Lossless);
     let port_nodes = t.network.port_nodes();
     let nodes = t.network.nodes.len();
-    // Buffers reused over the sweep: element torques and external torques per node.
-    let mut node_t = vec![0.0; nodes];
-    let mut ext = vec![0.0; nodes];
+    // Buffers reused over the sweep, one column per torque pair of a stroke pair: port torques,
+    // element torques per node and external torques per node.
+    let mut ports = [[0.0; TORQUE_PAIRS]; PORTS];
+    let mut node_t = vec![[0.0; TORQUE_PAIRS]; nodes];
+    let mut ext = vec![[0.0; TORQUE_PAIRS]; nodes];
     let mut p_err: f64 = 0.0;
     let mut eq_err: f64 = 0.0;
     for r in 0..t.range_count() {
@@ -213,29 +237,30 @@ pub fn power_checks(t: &Transmission, w_e: f64) -> (f64, f64) {
                 let Some(ratios) = lossless.ratios(r, e) else {
                     return (f64::INFINITY, f64::INFINITY);
                 };
-                for tl in TORQUE_SWEEP {
-                    for tr in TORQUE_SWEEP {
-                        let Some(op) = lossless.evaluate_with(r, w_e, e, &ratios, [tl, tr]) else {
-                            return (f64::INFINITY, f64::INFINITY);
-                        };
-                        let p_in = op.input_torque_nm * w_e;
-                        let p_l = tl * op.sprocket_ratio[0] * w_e;
-                        let p_r = tr * op.sprocket_ratio[1] * w_e;
-                        let scale = (p_l.abs() + p_r.abs()).max(p_in.abs());
-                        if scale > 0.0 {
-                            p_err = p_err.max((p_in - p_l - p_r).abs() / scale);
-                        }
-                        let fd = t.final_drive_ratio;
-                        let t_out = [tl / fd, tr / fd];
-                        let ports = op.ideal.port_torques(e, t_out);
-                        t.member_torques_into(r, &ports, &mut node_t);
-                        eq_err = eq_err.max(equilibrium_residual(
-                            &port_nodes,
-                            &node_t,
-                            &ports,
-                            &mut ext,
-                        ));
+                let pairs = TORQUE_SWEEP
+                    .iter()
+                    .flat_map(|&tl| TORQUE_SWEEP.iter().map(move |&tr| [tl, tr]));
+                for (j, [tl, tr]) in pairs.enumerate() {
+                    let Some(op) = lossless.evaluate_with(r, w_e, e, &ratios, [tl, tr]) else {
+                        return (f64::INFINITY, f64::INFINITY);
+                    };
+                    let p_in = op.input_torque_nm * w_e;
+                    let p_l = tl * op.sprocket_ratio[0] * w_e;
+                    let p_r = tr * op.sprocket_ratio[1] * w_e;
+                    let scale = (p_l.abs() + p_r.abs()).max(p_in.abs());
+                    if scale > 0.0 {
+                        p_err = p_err.max((p_in - p_l - p_r).abs() / scale);
                     }
+                    let fd = t.final_drive_ratio;
+                    let t_out = [tl / fd, tr / fd];
+                    for (column, torque) in ports.iter_mut().zip(op.ideal.port_torques(e, t_out)) {
+                        column[j] = torque;
+                    }
+                }
+                // The member torques of all the stroke pair's torque pairs in one pass.
+                t.member_torques_sets_into(r, &ports, &mut node_t);
+                for residual in equilibrium_residuals(&port_nodes, &node_t, &ports, &mut ext) {
+                    eq_err = eq_err.max(residual);
                 }
             }
         }
@@ -243,23 +268,36 @@ pub fn power_checks(t: &Transmission, w_e: f64) -> (f64, f64) {
     (p_err, eq_err)
 }
 
-/// `max_i |element torques on node i + external torque on node i|` relative to the largest port
-/// torque: zero when every member is in equilibrium. `port_nodes` are the network's port nodes
-/// (`GearNetwork::port_nodes`); `ext` is scratch space, one entry per node.
-fn equilibrium_residual(
-    port_nodes: &[usize; 7],
-    node_t: &[f64],
-    ports: &[f64; 7],
-    ext: &mut [f64],
-) -> f64 {
-    ext.fill(0.0);
-    for (p, &n) in port_nodes.iter().enumerate() {
-        ext[n] += ports[p];
+/// For each of `N` sets of port torques, `max_i |element torques on node i + external torque on
+/// node i|` relative to the set's largest port torque: zero when every member is in
+/// equilibrium. `port_nodes` are the network's port nodes (`GearNetwork::port_nodes`);
+/// `node_t[i][j]` and `ports[k][j]` are node `i`'s element torques and port `k`'s torque in set
+/// `j` ([`Transmission::member_torques_sets_into`]); `ext` is scratch space, one entry per node.
+#[inline(always)] // compiled into the AVX sweep
+fn equilibrium_residuals<const N: usize>(
+    port_nodes: &[usize; PORTS],
+    node_t: &[[f64; N]],
+    ports: &[[f64; N]; PORTS],
+    ext: &mut [[f64; N]],
+) -> [f64; N] {
+    ext.fill([0.0; N]);
+    for (port, &n) in ports.iter().zip(port_nodes) {
+        for (x, p) in ext[n].iter_mut().zip(port) {
+            *x += p;
+        }
     }
-    let scale = ports.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(1.0);
-    node_t
-        .iter()
-        .zip(ext.iter())
-        .fold(0.0_f64, |m, (a, b)| m.max((a + b).abs()))
-        / scale
+    let mut worst = [0.0_f64; N];
+    for (a, b) in node_t.iter().zip(ext.iter()) {
+        for ((w, a), b) in worst.iter_mut().zip(a).zip(b) {
+            *w = w.max((a + b).abs());
+        }
+    }
+    for (j, w) in worst.iter_mut().enumerate() {
+        let scale = ports
+            .iter()
+            .fold(0.0_f64, |m, p| m.max(p[j].abs()))
+            .max(1.0);
+        *w /= scale;
+    }
+    worst
 }
