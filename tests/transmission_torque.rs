@@ -66,6 +66,45 @@ fn the_report_sweep_closes_power_and_member_equilibrium() {
 }
 
 #[test]
+fn member_torques_of_several_sets_are_the_one_set_sums_bit_for_bit() {
+    let (_, t) = bradley();
+    let t = t.with_loss_mode(LossMode::Lossless);
+    const SETS: usize = 3;
+    let nodes = t.network.nodes.len();
+    for r in 0..t.range_count() {
+        let def = &t.network.ranges[r];
+        let e = [def.stroke_start - 0.1, def.stroke_end + 0.1];
+        let mut ports = [[0.0; SETS]; 7];
+        let mut one = Vec::new();
+        for (j, tq) in [[-30e3, 1e3], [12e3, 40e3], [-8e3, -8e3]]
+            .iter()
+            .enumerate()
+        {
+            let op = t.evaluate(r, W_RATED, e, *tq).unwrap();
+            let fd = t.final_drive_ratio;
+            let p = op.ideal.port_torques(e, [tq[0] / fd, tq[1] / fd]);
+            for (column, x) in ports.iter_mut().zip(p) {
+                column[j] = x;
+            }
+            let mut node_t = vec![0.0; nodes];
+            t.member_torques_into(r, &p, &mut node_t);
+            one.push(node_t);
+        }
+        let mut sets = vec![[f64::NAN; SETS]; nodes];
+        t.member_torques_sets_into(r, &ports, &mut sets);
+        for (i, per_set) in sets.iter().enumerate() {
+            for (j, x) in per_set.iter().enumerate() {
+                assert_eq!(
+                    x.to_bits(),
+                    one[j][i].to_bits(),
+                    "range {r} node {i} set {j}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn hydrostatic_range_torques_match_the_closed_form() {
     // Range 1: ring shaft held, w_o = g_s w_m / (1 + k), so a lossless motor carries
     // lambda = T_o g_s / (1 + k), the pump absorbs e * lambda at engine speed (g_p = 1), and the
