@@ -18,14 +18,15 @@
 //! | `source` | where the band comes from: a tag citation (`docs/sources.md`) or `estimate: reasoning` |
 //! | `name` | optional short name for reports (default: the dotted key) |
 //!
-//! Every spec loader strips the band keys before deserialising ([`syntax::strip`], called by
-//! [`crate::validate::parse_toml`]), so the spec structs never see them and every command reads
-//! files with bands. Stripping also checks each band: `low > high`, the nominal outside the
-//! band, a missing value or an unknown field is an error naming the file and the key.
+//! Every spec loader removes the band keys before deserialising ([`crate::validate::parse_toml`]:
+//! from the parsed document, [`syntax::deserialize_without_bands`], or by blanking them in the
+//! text, [`syntax::strip`]), so the spec structs never see them and every command reads files
+//! with bands. Both check each band first: `low > high`, the nominal outside the band, a missing
+//! value or an unknown field is an error naming the file and the key.
 //!
 //! | file | what it holds |
 //! |---|---|
-//! | `syntax.rs` | finding, checking and stripping band keys in TOML text |
+//! | `syntax.rs` | finding, checking and stripping band keys in TOML text, or removing them from its parsed document |
 //! | `apply.rs` | writing sampled values into a file's text (the bands removed) |
 //! | `list.rs` | the bands of the vehicle, course and driver files together |
 
