@@ -18,6 +18,7 @@ use serde::Serialize;
 
 use crate::bracket::Bracket;
 use crate::units::{mps_to_kph, radps_to_rpm};
+use crate::vehicle::engine::LookupHints;
 use crate::vehicle::hull::resistance::{Grade, Resistance};
 use crate::vehicle::hull::steering::{SprocketForces, Steering, TurnInput};
 use crate::vehicle::hull::surface::Surface;
@@ -671,6 +672,9 @@ struct Candidates<'a> {
     controller: RatioController,
     load: Load,
     last: Cell<Option<(f64, Result<Drive, Reject>)>>,
+    /// Where the engine-table lookups of the last throttle fell (neighbouring throttles of a
+    /// scan or a bracket fall in the same intervals; the same bits as a full search).
+    hints: LookupHints,
 }
 
 impl<'a> Candidates<'a> {
@@ -682,13 +686,14 @@ impl<'a> Candidates<'a> {
             controller,
             load,
             last: Cell::new(None),
+            hints: LookupHints::default(),
         }
     }
 
     /// The candidate at throttle `th`.
     fn at(&self, th: f64) -> Result<Candidate, Reject> {
         let v = self.v;
-        let w_sched = v.engine.scheduled_speed_radps(th);
+        let w_sched = v.engine.scheduled_speed_near(th, &self.hints);
         let w_base = w_sched.max(self.load.w_floor);
         let dr = match self.last.get() {
             Some((w, dr)) if w.to_bits() == w_base.to_bits() => dr,
@@ -701,7 +706,8 @@ impl<'a> Candidates<'a> {
         let eng = v.engine.torque_at_full_load(
             dr.w,
             dr.ind_full_nm,
-            v.engine.scheduled_indicated_at_nm(th, w_sched),
+            v.engine
+                .scheduled_indicated_at_near(th, w_sched, &self.hints),
         );
         let fuel = v.engine.fuel_rate_kgps(dr.w, &eng);
         Ok(Candidate {

@@ -430,6 +430,30 @@ impl Engine {
             })
     }
 
+    /// [`Engine::scheduled_speed_radps`] with the schedule's speed table read from the interval
+    /// `hints` holds (and left on the one the throttle fell in): the same bits.
+    #[inline]
+    pub fn scheduled_speed_near(&self, throttle: f64, hints: &LookupHints) -> f64 {
+        self.sched_speed
+            .eval_near(Self::clamp_throttle(throttle), &hints.sched_speed)
+    }
+
+    /// [`Engine::scheduled_indicated_at_nm`] with the tables read from the intervals `hints`
+    /// holds (and left on the ones the arguments fell in): the same bits.
+    #[inline]
+    pub fn scheduled_indicated_at_near(
+        &self,
+        throttle: f64,
+        w_sched_radps: f64,
+        hints: &LookupHints,
+    ) -> f64 {
+        self.sched_fraction
+            .eval_near(Self::clamp_throttle(throttle), &hints.sched_fraction)
+            * self.indicated_full_load_by(w_sched_radps, |w| {
+                self.full_load.eval_near(w, &hints.sched_full_load)
+            })
+    }
+
     /// [`Engine::torque_at`] with the full-load table read from the interval `hints` holds: the
     /// same bits, without the search while the engine speed stays in one interval.
     #[inline]
