@@ -27,17 +27,7 @@ impl Table1 {
     /// the first value (the search finds no breakpoint below it), never a panic.
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
-        let n = self.x.len();
-        let i = self.x.partition_point(|&xi| xi <= x);
-        if i == 0 {
-            self.y[0]
-        } else if i >= n {
-            self.y[n - 1]
-        } else {
-            let (x0, x1) = (self.x[i - 1], self.x[i]);
-            let (y0, y1) = (self.y[i - 1], self.y[i]);
-            y0 + (y1 - y0) * (x - x0) / (x1 - x0)
-        }
+        self.eval_in(self.x.partition_point(|&xi| xi <= x), x)
     }
 
     /// [`Table1::eval`] starting from the interval `hint` holds (the index of its lower
@@ -56,7 +46,23 @@ impl Table1 {
         if i > 0 && i < self.x.len() {
             hint.set(i - 1);
         }
-        self.eval(x)
+        self.eval_in(i, x)
+    }
+
+    /// `y` at `x` given `i = partition_point(xi <= x)` (the body of [`Table1::eval`], so a caller
+    /// that already searched does not search twice).
+    #[inline]
+    fn eval_in(&self, i: usize, x: f64) -> f64 {
+        let n = self.x.len();
+        if i == 0 {
+            self.y[0]
+        } else if i >= n {
+            self.y[n - 1]
+        } else {
+            let (x0, x1) = (self.x[i - 1], self.x[i]);
+            let (y0, y1) = (self.y[i - 1], self.y[i]);
+            y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+        }
     }
 
     /// The breakpoints.
