@@ -173,6 +173,11 @@ struct Held {
 }
 
 impl Held {
+    /// The fuel rate, L/h.
+    fn fuel_rate_lph(&self, v: &Vehicle) -> f64 {
+        self.fuel_kgps * 3600.0 / v.engine.fuel_density_kg_per_l()
+    }
+
     fn point(&self, v: &Vehicle, speed_mps: f64, grade: f64, radius_m: f64) -> SteadyPoint {
         SteadyPoint {
             feasible: true,
@@ -185,7 +190,7 @@ impl Held {
             range: v.transmission.network.ranges[self.range].name.clone(),
             stroke: self.stroke,
             pressure_bar: [self.pressure_pa[0] / 1e5, self.pressure_pa[1] / 1e5],
-            fuel_rate_lph: self.fuel_kgps * 3600.0 / v.engine.fuel_density_kg_per_l(),
+            fuel_rate_lph: self.fuel_rate_lph(v),
             track_force_kn: [self.track_force_n[0] / 1e3, self.track_force_n[1] / 1e3],
             turn_moment_knm: self.turn_moment_nm / 1e3,
             transmission_loss_kw: self.transmission_loss_w / 1e3,
@@ -278,17 +283,61 @@ pub fn steady_point_scan(
     surface: &Surface,
     scan: usize,
 ) -> SteadyPoint {
-    let scan = scan.max(1);
     let (kph, gpct) = (mps_to_kph(speed_mps), grade * 100.0);
+    match solve_scan(v, speed_mps, grade, radius_m, surface, scan) {
+        Solved::Held(held) => held.point(v, speed_mps, grade, radius_m),
+        Solved::Invalid(reason) => SteadyPoint::infeasible(kph, gpct, radius_m, reason.into()),
+        Solved::Rejected(reason) => {
+            SteadyPoint::infeasible(kph, gpct, radius_m, reason.to_string())
+        }
+    }
+}
+
+/// The fuel rate (L/h) of [`steady_point_scan`]'s point, `None` where it is infeasible: the
+/// same solve and the same bits, without building the report of the point (its range name,
+/// units, the reason it fails).
+pub fn steady_fuel_rate_lph_scan(
+    v: &Vehicle,
+    speed_mps: f64,
+    grade: f64,
+    radius_m: f64,
+    surface: &Surface,
+    scan: usize,
+) -> Option<f64> {
+    match solve_scan(v, speed_mps, grade, radius_m, surface, scan) {
+        Solved::Held(held) => Some(held.fuel_rate_lph(v)),
+        Solved::Invalid(_) | Solved::Rejected(_) => None,
+    }
+}
+
+/// What [`solve_scan`] found.
+enum Solved {
+    /// The lowest throttle that holds the point.
+    Held(Held),
+    /// The inputs are not usable.
+    Invalid(&'static str),
+    /// No throttle holds the point; the reason.
+    Rejected(Reject),
+}
+
+/// The solve of [`steady_point_scan`].
+fn solve_scan(
+    v: &Vehicle,
+    speed_mps: f64,
+    grade: f64,
+    radius_m: f64,
+    surface: &Surface,
+    scan: usize,
+) -> Solved {
+    let scan = scan.max(1);
     if let Some(reason) = invalid_input(speed_mps, grade, radius_m) {
-        return SteadyPoint::infeasible(kph, gpct, radius_m, reason.into());
+        return Solved::Invalid(reason);
     }
     let cands = Candidates::new(v, speed_mps, grade, radius_m, surface);
     if cands.load.reject.is_some() {
         // No throttle lifts a slide or a lost adhesion: every throttle of the scan fails, and
         // the reason reported is the last one's (full throttle), as the scan would find it.
-        let reason = cands.at(1.0).err().unwrap_or(Reject::NoThrottle);
-        return SteadyPoint::infeasible(kph, gpct, radius_m, reason.to_string());
+        return Solved::Rejected(cands.at(1.0).err().unwrap_or(Reject::NoThrottle));
     }
     let eval = |th: f64| cands.at(th);
     let held = match scan_throttle(eval, scan) {
@@ -310,11 +359,9 @@ pub fn steady_point_scan(
             }
             best.point
         }
-        Scan::Infeasible(reason) => {
-            return SteadyPoint::infeasible(kph, gpct, radius_m, reason.to_string());
-        }
+        Scan::Infeasible(reason) => return Solved::Rejected(reason),
     };
-    held.point(v, speed_mps, grade, radius_m)
+    Solved::Held(held)
 }
 
 /// Whether [`steady_point_scan`] finds the point feasible, without solving for its throttle

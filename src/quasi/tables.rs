@@ -16,7 +16,9 @@ use std::sync::Mutex;
 use serde::Serialize;
 
 use super::axis::{trilinear, Axis};
-use crate::analysis::steady::{steady_point_feasible, steady_point_scan, QUASI_THROTTLE_SCAN};
+use crate::analysis::steady::{
+    steady_fuel_rate_lph_scan, steady_point_feasible, QUASI_THROTTLE_SCAN,
+};
 use crate::vehicle::hull::surface::Surface;
 use crate::vehicle::model::Vehicle;
 
@@ -253,22 +255,18 @@ impl SteadyTables {
     pub fn build(v: &Vehicle, surface: &Surface, axes: TableAxes, threads: usize) -> Self {
         let t0 = std::time::Instant::now();
         let steady = |speed: f64, grade: f64, k: f64| {
-            steady_point_scan(v, speed, grade, radius(k), surface, QUASI_THROTTLE_SCAN)
+            steady_fuel_rate_lph_scan(v, speed, grade, radius(k), surface, QUASI_THROTTLE_SCAN)
         };
         let (ng, nk) = (axes.grade.n, axes.curvature_per_m.n);
         let fuel_lph = crate::parallel::map(axes.len(), threads, |i| {
             let (iv, rest) = (i / (ng * nk), i % (ng * nk));
             let (ig, ik) = (rest / nk, rest % nk);
-            let p = steady(
+            steady(
                 axes.speed_mps.node(iv),
                 axes.grade.node(ig),
                 axes.curvature_per_m.node(ik),
-            );
-            if p.feasible {
-                p.fuel_rate_lph
-            } else {
-                f64::NAN
-            }
+            )
+            .unwrap_or(f64::NAN)
         });
         // The limits need only whether a point can be held, not its throttle.
         let holds = |speed: f64, grade: f64, k: f64| {
@@ -382,9 +380,16 @@ impl SteadyTables {
     fn exact_fuel_lph(&self, v: &Vehicle, speed: f64, grade: f64, k: f64) -> Option<(f64, f64)> {
         let mut s = speed;
         for _ in 0..EDGE_BACKOFF_TRIES {
-            let p = steady_point_scan(v, s, grade, radius(k), &self.surface, QUASI_THROTTLE_SCAN);
-            if p.feasible {
-                return Some((p.fuel_rate_lph, s));
+            let rate = steady_fuel_rate_lph_scan(
+                v,
+                s,
+                grade,
+                radius(k),
+                &self.surface,
+                QUASI_THROTTLE_SCAN,
+            );
+            if let Some(f) = rate {
+                return Some((f, s));
             }
             s *= EDGE_BACKOFF;
         }
