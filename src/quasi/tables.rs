@@ -9,8 +9,7 @@
 //! speed is capped by the speed-on-grade and speed-in-turn tables, and at a cap it falls back
 //! to an exact steady solve (see [`SteadyTables::fuel_lph`]).
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
+use rustc_hash::FxHashMap;
 use std::sync::Mutex;
 
 use serde::Serialize;
@@ -151,43 +150,10 @@ pub struct TableStats {
 }
 
 /// The exact solves of [`SteadyTables::fuel_lph`], by the bits of `(speed, grade, |k|)`.
-type ExactSolves = HashMap<[u64; 3], Option<(f64, f64)>, BuildHasherDefault<KeyHasher>>;
-
-/// Odd multiplier of [`KeyHasher`]'s mix (the golden-ratio word, `2^64 / phi`).
-const KEY_HASH_MULTIPLIER: u64 = 0x9e37_79b9_7f4a_7c15;
-/// Rotation of [`KeyHasher`]'s state before each word is mixed in, bits.
-const KEY_HASH_ROTATION: u32 = 5;
-/// Bytes in one word [`KeyHasher`] mixes.
-const KEY_HASH_WORD: usize = 8;
-
-/// The hasher of the exact-solve memo: a rotate, xor and multiply per 64-bit word, far cheaper
-/// than the default SipHash on keys of three words. The keys are bit patterns of the lap's own
-/// inputs, not chosen by an adversary, and the memo is never iterated, so the hash only sets
-/// where an entry is kept, never a result.
-#[derive(Debug, Default, Clone, Copy)]
-struct KeyHasher(u64);
-
-impl Hasher for KeyHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        for chunk in bytes.chunks(KEY_HASH_WORD) {
-            let mut word = [0u8; KEY_HASH_WORD];
-            word[..chunk.len()].copy_from_slice(chunk);
-            self.write_u64(u64::from_le_bytes(word));
-        }
-    }
-
-    fn write_u64(&mut self, x: u64) {
-        self.0 = (self.0.rotate_left(KEY_HASH_ROTATION) ^ x).wrapping_mul(KEY_HASH_MULTIPLIER);
-    }
-
-    fn write_usize(&mut self, x: usize) {
-        self.write_u64(x as u64);
-    }
-
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
+/// FxHash (`rustc-hash`) rather than the default SipHash: far cheaper on keys of three words,
+/// which are bit patterns of the lap's own inputs, not chosen by an adversary; the memo is never
+/// iterated, so the hash only sets where an entry is kept, never a result.
+type ExactSolves = FxHashMap<[u64; 3], Option<(f64, f64)>>;
 
 /// Fuel-rate and speed-limit tables of one vehicle on one surface.
 #[derive(Debug)]
@@ -293,7 +259,7 @@ impl SteadyTables {
                 build_s: t0.elapsed().as_secs_f64(),
             },
             fuel_lph,
-            exact: Mutex::new(HashMap::default()),
+            exact: Mutex::new(FxHashMap::default()),
         }
     }
 
