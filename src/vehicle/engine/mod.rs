@@ -422,12 +422,8 @@ impl Engine {
     /// the throttle moves little from step to step.
     #[inline]
     pub fn scheduled_indicated_near(&self, throttle: f64, hints: &LookupHints) -> f64 {
-        let th = Self::clamp_throttle(throttle);
-        let w_sched = self.sched_speed.eval_near(th, &hints.sched_speed);
-        self.sched_fraction.eval_near(th, &hints.sched_fraction)
-            * self.indicated_full_load_by(w_sched, |w| {
-                self.full_load.eval_near(w, &hints.sched_full_load)
-            })
+        let w_sched = self.scheduled_speed_near(throttle, hints);
+        self.scheduled_indicated_at_near(throttle, w_sched, hints)
     }
 
     /// [`Engine::scheduled_speed_radps`] with the schedule's speed table read from the interval

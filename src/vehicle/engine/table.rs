@@ -38,9 +38,7 @@ impl Table1 {
     pub fn eval_near(&self, x: f64, hint: &std::cell::Cell<usize>) -> f64 {
         let h = hint.get();
         if h + 1 < self.x.len() && self.x[h] <= x && x < self.x[h + 1] {
-            let (x0, x1) = (self.x[h], self.x[h + 1]);
-            let (y0, y1) = (self.y[h], self.y[h + 1]);
-            return y0 + (y1 - y0) * (x - x0) / (x1 - x0);
+            return self.eval_in(h + 1, x);
         }
         let i = self.x.partition_point(|&xi| xi <= x);
         if i > 0 && i < self.x.len() {
