@@ -346,8 +346,7 @@ fn method_of(file: &SamplesFile) -> Method {
 /// The report of a whole run's (or merged shards') samples: the bands per model and target, the
 /// sensitivity indices and the failures, with `timing` (`None` for a merge).
 pub fn report(file: SamplesFile, timing: Option<Timing>) -> EnsembleReport {
-    let results = file.results.clone();
-    summarise_report(file, &results, timing, None)
+    summarise_report(file, None, timing, None)
 }
 
 /// [`report`] over only the samples whose quasi-dynamic average speeds meet Table 1's speed
@@ -366,15 +365,18 @@ pub fn report_conditioned(
         );
     }
     let (kept, c) = condition(&file.results, &file.header.targets_kph, tolerance_pct)?;
-    Ok(summarise_report(file, &kept, timing, Some(c)))
+    Ok(summarise_report(file, Some(&kept), timing, Some(c)))
 }
 
+/// The report over the samples `kept` (every sample of `file` when `None`); the failures are
+/// every sample's.
 fn summarise_report(
     file: SamplesFile,
-    kept: &[SampleResult],
+    kept: Option<&[SampleResult]>,
     timing: Option<Timing>,
     conditioning: Option<Conditioning>,
 ) -> EnsembleReport {
+    let kept = kept.unwrap_or(&file.results);
     let method = method_of(&file);
     let targets = &file.header.targets_kph;
     let mut rows = Vec::new();
