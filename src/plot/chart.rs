@@ -252,10 +252,7 @@ pub fn line_chart(path: &Path, chart: &Chart, series: &[Series]) -> Result<(), P
     let ys = series.iter().flat_map(|s| s.finite().map(|p| p.1));
     let x_range = axis_range(xs, chart.x_log, false).ok_or_else(no_data)?;
     let y_range = axis_range(ys, false, chart.y_from_zero).ok_or_else(no_data)?;
-    let write_err = |message: String| PlotError::Write {
-        path: path.to_path_buf(),
-        message,
-    };
+    let write_err = PlotError::writing(path);
     render_png(path, chart.size_px, |root| {
         root.fill(&WHITE).map_err(|e| write_err(e.to_string()))?;
         if chart.x_log {
@@ -263,7 +260,7 @@ pub fn line_chart(path: &Path, chart: &Chart, series: &[Series]) -> Result<(), P
         } else {
             draw(root, chart, series, x_range, y_range)
         }
-        .map_err(write_err)?;
+        .map_err(&write_err)?;
         root.present().map_err(|e| write_err(e.to_string()))
     })
 }
@@ -276,10 +273,7 @@ pub(crate) fn render_png(
     size_px: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), PlotError>,
 ) -> Result<(), PlotError> {
-    let write_err = |message: String| PlotError::Write {
-        path: path.to_path_buf(),
-        message,
-    };
+    let write_err = PlotError::writing(path);
     let (w, h) = size_px;
     let mut rgb = vec![0u8; w as usize * h as usize * RGB_BYTES];
     draw(&BitMapBackend::with_buffer(&mut rgb, size_px).into_drawing_area())?;

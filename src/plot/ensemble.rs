@@ -44,13 +44,6 @@ const TICK_PX: u32 = 16;
 const MARKER_PX: u32 = 6;
 const LINE_PX: u32 = 2;
 
-fn err(path: &Path) -> impl Fn(String) -> PlotError + '_ {
-    move |message| PlotError::Write {
-        path: path.to_path_buf(),
-        message,
-    }
-}
-
 fn fan(path: &Path, rows: &[BandRow], model: &str) -> Result<(), PlotError> {
     render_png(path, SIZE_PX, |root| fan_on(root, path, rows, model))
 }
@@ -61,7 +54,7 @@ fn fan_on(
     rows: &[BandRow],
     model: &str,
 ) -> Result<(), PlotError> {
-    let e = err(path);
+    let e = PlotError::writing(path);
     let ys = rows.iter().flat_map(|r| {
         let mut v = vec![
             r.no_steer.fuel_l_per_100km.p5,
@@ -180,7 +173,7 @@ fn fan_delta_on(
     path: &Path,
     rows: &[BandRow],
 ) -> Result<(), PlotError> {
-    let e = err(path);
+    let e = PlotError::writing(path);
     let ys = rows.iter().flat_map(|r| {
         let mut v = vec![r.steer_delta_pct.p5, r.steer_delta_pct.p95];
         v.extend(r.paper.as_ref().map(|p| p.steer_delta_pct));
@@ -290,7 +283,7 @@ fn tornado_on(
     sens: &[SensitivityEntry],
     model: &str,
 ) -> Result<(), PlotError> {
-    let e = err(path);
+    let e = PlotError::writing(path);
     let rank: Vec<(String, f64)> = ranking(sens, "steer_delta_pct", &[])
         .into_iter()
         .take(TORNADO_BARS)

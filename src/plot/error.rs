@@ -1,6 +1,6 @@
 //! What can go wrong while drawing a chart. Every error names the file or folder it concerns.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
@@ -44,4 +44,15 @@ pub enum PlotError {
     /// The embedded font could not be registered (a corrupt build).
     #[error("the embedded plot font is not a valid TrueType font")]
     Font,
+}
+
+impl PlotError {
+    /// The [`PlotError::Write`] error of `path` for a message: what a drawing or encoding call
+    /// maps its error through.
+    pub(crate) fn writing(path: &Path) -> impl Fn(String) -> PlotError + '_ {
+        move |message| PlotError::Write {
+            path: path.to_path_buf(),
+            message,
+        }
+    }
 }
