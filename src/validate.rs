@@ -140,7 +140,7 @@ pub fn parse_toml<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Res
 
 /// [`parse_toml`] by stripping the bands from the text ([`crate::bands::syntax::strip`]) and
 /// parsing what is left.
-pub fn parse_stripped_toml<T: serde::de::DeserializeOwned>(
+fn parse_stripped_toml<T: serde::de::DeserializeOwned>(
     file: &str,
     text: &str,
 ) -> Result<T, SpecError> {
