@@ -227,6 +227,48 @@ fn recovery_runs_at_the_default_step_give_the_table_of_2_ms_runs() {
     assert!(worst < 2e-4, "Table 1 moved by {:.4} %", 100.0 * worst);
 }
 
+/// The recovery runs end once no speed node has been passed for `NODE_WAIT_S`: Table 1 against
+/// runs that go on to the terminal acceleration or the timeout. Measured on the embedded
+/// defaults: at most 0.014 % apart (the 50 km/h fuel), where the quasi method's columns may move
+/// by 0.1 %.
+#[test]
+fn recovery_runs_that_stop_once_no_node_is_passed_give_the_table_of_whole_runs() {
+    let v = Vehicle::bradley().unwrap();
+    let surface = v.surface(v.default_surface).unwrap();
+    let course = Course::builtin("munson").unwrap();
+    let targets = [15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0];
+    let short = QuasiModel::for_targets(&v, &surface, &course, &targets, 2).unwrap();
+    let mut whole = short.clone();
+    whole.recovery = Recovery::build_with_runs(
+        &v,
+        &surface,
+        short.tables.axes().grade,
+        short.recovery.speed_span_mps(),
+        RUN_DT_S,
+        f64::INFINITY,
+        2,
+    )
+    .unwrap();
+    // the wait changes something (the runs on the steep nodes end earlier) ...
+    assert_ne!(
+        short.recovery.terminal_mps(),
+        whole.recovery.terminal_mps(),
+        "no run ended by the node wait"
+    );
+    let a = quasi_table(&short, &course, &targets, Start::Standing).unwrap();
+    let b = quasi_table(&whole, &course, &targets, Start::Standing).unwrap();
+    let mut worst: f64 = 0.0;
+    for (x, y) in a.rows.iter().zip(&b.rows) {
+        for (p, q) in [(&x.no_steer, &y.no_steer), (&x.steer, &y.steer)] {
+            worst = worst
+                .max((p.avg_speed_kph / q.avg_speed_kph - 1.0).abs())
+                .max((p.fuel_l_per_100km / q.fuel_l_per_100km - 1.0).abs());
+        }
+    }
+    // ... but not Table 1 beyond the limit
+    assert!(worst < 1e-3, "Table 1 moved by {:.4} %", 100.0 * worst);
+}
+
 #[test]
 fn quasi_laps_never_exceed_the_target_and_account_for_every_metre() {
     let v = Vehicle::bradley().unwrap();

@@ -24,6 +24,16 @@ const RUN_TIMEOUT_S: f64 = 150.0;
 const TERMINAL_ACCEL_MPS2: f64 = 1e-3;
 /// Time the acceleration must stay below the terminal value, s.
 const TERMINAL_HOLD_S: f64 = 2.0;
+/// The run also ends once no speed node has been passed for this long, s: the speed has then
+/// gained less than one node step (0.25 m/s) in 20 s, a mean acceleration below 0.0125 m/s²,
+/// so the nodes it has not passed lie at or above its terminal speed and stay at zero
+/// acceleration either way. Without it a run whose acceleration settles slowly (on 3.6 % the
+/// vehicle creeps up on its terminal speed for 120 s) or never settles below the terminal
+/// value (on 9.6 % the ratio controller holds a limit cycle of about +-0.04 m/s² with a 25 s
+/// period) runs to the timeout. On the embedded defaults Table 1 from runs that end here is
+/// within 0.014 % of runs to the terminal acceleration or the timeout (the 50 km/h fuel;
+/// `tests/quasi_tables.rs`), at 87 % of the cost.
+pub const NODE_WAIT_S: f64 = 20.0;
 /// Integration step of the runs, s: five times 2 ms (the same AB3 integrator).
 /// The runs hold full throttle and no steer; Table 1 built from 10 ms runs is within 0.01 % of
 /// the one built from 2 ms runs, and from 20 ms runs within 0.07 % (step-size study in
@@ -53,6 +63,7 @@ fn run(
     grade: f64,
     speeds: &Axis,
     dt_s: f64,
+    node_wait_s: f64,
 ) -> Result<(Vec<f64>, Vec<f64>, f64), SimError> {
     let ground = Ground {
         grade: Grade::from_fraction(grade),
@@ -68,6 +79,9 @@ fn run(
     let mut fuel = vec![f64::NAN; speeds.n];
     let mut sim = Simulation::new(v, dt_s);
     let (mut next, mut quiet_s, mut v_max) = (0usize, 0.0, 0.0_f64);
+    let mut last_node_s = 0.0;
+    // fuel rate summed since the last node, L/h, and the steps summed
+    let (mut tail_sum, mut tail_n) = (0.0, 0usize);
     let (mut prev_v, mut prev_a, mut prev_f) = (0.0, f64::NAN, f64::NAN);
     while sim.state.t < RUN_TIMEOUT_S && next < speeds.n {
         let s = sim.step(full, ground)?;
@@ -85,7 +99,11 @@ fn run(
             accel[next] = lerp(prev_a, a).max(0.0);
             fuel[next] = lerp(prev_f, f);
             next += 1;
+            last_node_s = sim.state.t;
+            (tail_sum, tail_n) = (0.0, 0);
         }
+        tail_sum += f;
+        tail_n += 1;
         (prev_v, prev_a, prev_f) = (vel, a, f);
         quiet_s = if a.abs() < TERMINAL_ACCEL_MPS2 {
             quiet_s + dt_s
@@ -95,6 +113,9 @@ fn run(
         if quiet_s > TERMINAL_HOLD_S && sim.state.t > TERMINAL_HOLD_S {
             break;
         }
+        if sim.state.t - last_node_s > node_wait_s {
+            break;
+        }
     }
     // From rest the first sample is the fuelling dead time (no torque yet): use the next node's
     // acceleration at v = 0, or a standing lap would never leave the line.
@@ -102,10 +123,17 @@ fn run(
         accel[0] = accel[1];
         fuel[0] = fuel[1];
     }
-    // Above the terminal speed there is no acceleration; the fuel rate is the last one.
+    // Above the terminal speed there is no acceleration, and the fuel rate is the mean of the
+    // terminal state: the steps since the last node (a limit cycle's phase at the run's last
+    // step would be arbitrary).
+    let tail = if tail_n > 0 {
+        tail_sum / tail_n as f64
+    } else {
+        prev_f
+    };
     for i in next..speeds.n {
         accel[i] = 0.0;
-        fuel[i] = prev_f;
+        fuel[i] = tail;
     }
     Ok((accel, fuel, v_max))
 }
@@ -132,10 +160,25 @@ impl Recovery {
         dt_s: f64,
         threads: usize,
     ) -> Result<Self, SimError> {
+        Self::build_with_runs(v, surface, grades, v_max_mps, dt_s, NODE_WAIT_S, threads)
+    }
+
+    /// [`Recovery::build_with_step`] with the runs ending once no speed node has been passed
+    /// for `node_wait_s` (s; [`NODE_WAIT_S`] by default, `f64::INFINITY` for runs that end
+    /// only at the terminal acceleration or the timeout).
+    pub fn build_with_runs(
+        v: &Vehicle,
+        surface: &Surface,
+        grades: Axis,
+        v_max_mps: f64,
+        dt_s: f64,
+        node_wait_s: f64,
+        threads: usize,
+    ) -> Result<Self, SimError> {
         let n = ((v_max_mps / SPEED_STEP_MPS).ceil() as usize + 1).max(2);
         let speeds = Axis::new(0.0, (n - 1) as f64 * SPEED_STEP_MPS, n);
         let runs = crate::parallel::map(grades.n, threads, |i| {
-            run(v, surface, grades.node(i), &speeds, dt_s)
+            run(v, surface, grades.node(i), &speeds, dt_s, node_wait_s)
         });
         let (mut accel, mut fuel, mut terminal) = (Vec::new(), Vec::new(), Vec::new());
         for r in runs {
