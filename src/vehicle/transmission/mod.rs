@@ -174,7 +174,7 @@ impl Transmission {
     /// Evaluates range `r` at input speed `w_e` (rad/s), strokes `e` and sprocket torques
     /// `t_sprocket` (torque each final drive delivers to its sprocket, N·m): ratios, lossless
     /// torques, pressures, losses and the torque drawn from the engine. Allocation-free.
-    #[inline]
+    #[inline(always)] // compiled into the AVX steady solve (`analysis::steady`)
     pub fn evaluate(
         &self,
         r: usize,
