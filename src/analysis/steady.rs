@@ -39,9 +39,11 @@ const PROBE_D: f64 = 0.1;
 const SPEED_BISECTION_STEPS: i32 = 50;
 /// Stroke (and yoke) slack accepted at a limit: round-off of the bisections, not a physical margin.
 const STROKE_TOLERANCE: f64 = 1e-9;
-/// The throttle search ends at 2^-40 of the scan interval it starts from (the width 40
-/// bisection steps would leave).
-const BISECTION_STEPS: i32 = 40;
+/// The throttle search ends at 2^-20 of the scan interval it starts from (the width 20
+/// bisection steps would leave): 4e-8 of full throttle with the quasi tables' 1/24 scan, where
+/// the fuel rate changes by less than 1e-7 of itself. Against 2^-40, Table 1's columns move by
+/// at most 1.1e-7 % and the quasi method takes 5 % fewer instructions.
+const BISECTION_STEPS: i32 = 20;
 
 /// A steady operating point, or why there is none.
 #[derive(Debug, Clone, Serialize)]
