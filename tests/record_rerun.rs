@@ -10,7 +10,8 @@ use std::time::Duration;
 
 use tracksim::record::synthetic::CircleRun;
 use tracksim::record::{
-    EventLevel, Pose2, RecordError, Recorder, RerunOptions, RerunRecorder, RunMeta,
+    write_memory_recordings, EventLevel, Pose2, RecordError, Recorder, RerunOptions,
+    RerunRecorder, RunMeta,
 };
 
 /// Course points of the synthetic circle.
@@ -331,6 +332,44 @@ print(json.dumps({"rows": rows, "first": repr(values[0][1]), "last": repr(values
 }
 
 /// Regression: `finish` once deadlocked when every block came back to a full return pool.
+/// Memory recordings (the laps of `tracksim compare`) go into one uncompressed file, each as its
+/// own recording, and the file reads back with Rerun's own tools.
+#[test]
+fn memory_recordings_are_written_into_one_uncompressed_rrd() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("laps.rrd");
+    let rows = 300;
+    let mut recordings = Vec::new();
+    for name in ["lap one", "lap two"] {
+        let (rec, storage) = RerunRecorder::to_memory(name, small_blocks()).unwrap();
+        let mut rec: Box<dyn Recorder> = Box::new(rec);
+        record(rec.as_mut(), rows);
+        assert_eq!(rec.finish().unwrap().rows, rows);
+        recordings.push(storage);
+    }
+    let written = write_memory_recordings(&path, &recordings).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    assert_eq!(written, bytes.len() as u64);
+    assert!(bytes.len() as u64 > 2 * rows * 40, "{} bytes", bytes.len());
+    assert_eq!(&bytes[..4], b"RRF2", "Rerun stream header");
+    assert_eq!(bytes[8], 0, "written uncompressed");
+
+    let Some(py) = rerun_python() else {
+        eprintln!("skipped rrd verify: no rerun-sdk {RERUN_SDK_VERSION}");
+        return;
+    };
+    let out = rerun_cli(&py, &["rrd", "verify"], &path);
+    assert!(
+        out.status.success(),
+        "rrd verify failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stats = rerun_cli(&py, &["rrd", "stats"], &path);
+    let stats = String::from_utf8_lossy(&stats.stdout);
+    let recordings = stats.matches("StoreId(Recording").count();
+    assert!(recordings >= 2, "{recordings} recording stores in\n{stats}");
+}
+
 #[test]
 fn finish_returns_when_every_block_comes_back() {
     let dir = tempfile::tempdir().unwrap();

@@ -541,23 +541,33 @@ pub struct MemoryRecording(re_sdk::sink::MemorySinkStorage);
 
 /// Writes finished memory recordings into one `.rrd` at `path`, each as its own recording
 /// (the viewer lists them side by side). Written beside and renamed, so a failure never leaves
-/// half a file.
+/// half a file. Uncompressed, as the files written during a run (`sink.rs`): the SDK's own
+/// `concat_memory_sinks_as_bytes` always applies LZ4, which was about 1.25 G of the bare
+/// command's 4 G recording instructions, for a file about 1.5x smaller.
 pub fn write_memory_recordings(
     path: &std::path::Path,
     recordings: &[MemoryRecording],
 ) -> Result<u64, RecordError> {
-    let sinks: Vec<&re_sdk::sink::MemorySinkStorage> = recordings.iter().map(|r| &r.0).collect();
-    let bytes =
-        re_sdk::sink::MemorySinkStorage::concat_memory_sinks_as_bytes(&sinks).map_err(|e| {
-            RecordError::Write {
-                path: path.to_path_buf(),
-                message: e.to_string(),
-            }
-        })?;
-    crate::files::write_replacing(path, &bytes).map_err(|e| RecordError::Write {
+    use re_sdk::external::re_log_encoding::{Encoder, EncodingOptions};
+    let write_err = |e: &dyn std::fmt::Display| RecordError::Write {
         path: path.to_path_buf(),
         message: e.to_string(),
-    })?;
+    };
+    let mut encoder = Encoder::new_eager(
+        re_build_info::CrateVersion::LOCAL,
+        EncodingOptions::PROTOBUF_UNCOMPRESSED,
+        Vec::new(),
+    )
+    .map_err(|e| write_err(&e))?;
+    for recording in recordings {
+        // `take` flushes the recording's batcher first; the storage is not read again.
+        for msg in recording.0.take() {
+            encoder.append(&msg).map_err(|e| write_err(&e))?;
+        }
+    }
+    encoder.finish().map_err(|e| write_err(&e))?;
+    let bytes = encoder.into_inner().map_err(|e| write_err(&e))?;
+    crate::files::write_replacing(path, &bytes).map_err(|e| write_err(&e))?;
     Ok(bytes.len() as u64)
 }
 
