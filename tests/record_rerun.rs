@@ -10,8 +10,8 @@ use std::time::Duration;
 
 use tracksim::record::synthetic::CircleRun;
 use tracksim::record::{
-    write_memory_recordings, EventLevel, Pose2, RecordError, Recorder, RerunOptions,
-    RerunRecorder, RunMeta,
+    write_memory_recordings, EventLevel, MemoryLayout, OpenOn, Pose2, RecordError, Recorder,
+    RerunOptions, RerunRecorder, RunMeta,
 };
 
 /// Course points of the synthetic circle.
@@ -333,21 +333,26 @@ print(json.dumps({"rows": rows, "first": repr(values[0][1]), "last": repr(values
 
 /// Regression: `finish` once deadlocked when every block came back to a full return pool.
 /// Memory recordings (the laps of `tracksim compare`) go into one uncompressed file, each as its
-/// own recording, and the file reads back with Rerun's own tools.
+/// own recording, after the one layout they share, and the file reads back with Rerun's tools.
 #[test]
-fn memory_recordings_are_written_into_one_uncompressed_rrd() {
+fn memory_recordings_are_written_into_one_uncompressed_rrd_with_one_layout() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("laps.rrd");
     let rows = 300;
+    let options = RerunOptions {
+        blueprint: false,
+        ..small_blocks()
+    };
     let mut recordings = Vec::new();
     for name in ["lap one", "lap two"] {
-        let (rec, storage) = RerunRecorder::to_memory(name, small_blocks()).unwrap();
+        let (rec, storage) = RerunRecorder::to_memory(name, options).unwrap();
         let mut rec: Box<dyn Recorder> = Box::new(rec);
         record(rec.as_mut(), rows);
         assert_eq!(rec.finish().unwrap().rows, rows);
         recordings.push(storage);
     }
-    let written = write_memory_recordings(&path, &recordings).unwrap();
+    let layout = MemoryLayout::new(CircleRun::signals(), OpenOn::SimTime).unwrap();
+    let written = write_memory_recordings(&path, Some(&layout), &recordings).unwrap();
     let bytes = std::fs::read(&path).unwrap();
     assert_eq!(written, bytes.len() as u64);
     assert!(bytes.len() as u64 > 2 * rows * 40, "{} bytes", bytes.len());
@@ -366,8 +371,13 @@ fn memory_recordings_are_written_into_one_uncompressed_rrd() {
     );
     let stats = rerun_cli(&py, &["rrd", "stats"], &path);
     let stats = String::from_utf8_lossy(&stats.stdout);
-    let recordings = stats.matches("StoreId(Recording").count();
-    assert!(recordings >= 2, "{recordings} recording stores in\n{stats}");
+    let stores = |kind: &str| {
+        stats
+            .matches(&format!("Footer manifest for StoreId({kind}"))
+            .count()
+    };
+    assert_eq!(stores("Recording"), 2, "{stats}");
+    assert_eq!(stores("Blueprint"), 1, "one shared layout in\n{stats}");
 }
 
 #[test]

@@ -15,10 +15,12 @@ use crate::plot::{write_compare_plots, ComparePlotData};
 use crate::quasi::paper::{PaperRow, Side};
 use crate::quasi::{quasi_table, QuasiModel, QuasiRow, Start};
 use crate::record::{
-    write_memory_recordings, MemoryRecording, RerunOptions, RerunRecorder, DEFAULT_RECORD_RATE_HZ,
+    write_memory_recordings, MemoryLayout, MemoryRecording, OpenOn, RerunOptions, RerunRecorder,
+    DEFAULT_RECORD_RATE_HZ,
 };
 use crate::sim::files::driver_file::DriverFile;
 use crate::sim::lap::{run_lap, LapOptions, LapReport};
+use crate::sim::signals::plant_signal_set;
 use crate::sim::state::idx;
 use crate::units::mps_to_kph;
 use crate::vehicle::model::Vehicle;
@@ -170,7 +172,12 @@ fn dynamic_lap(
     let mut rec = match record_hz {
         Some(hz) => {
             let name = format!("{} dynamic lap {target} km/h", course.name());
-            let (r, storage) = RerunRecorder::to_memory(&name, RerunOptions::default())?;
+            // The laps share one layout, written once into the file (`write_memory_recordings`).
+            let options = RerunOptions {
+                blueprint: false,
+                ..RerunOptions::default()
+            };
+            let (r, storage) = RerunRecorder::to_memory(&name, options)?;
             let geometry = course_geometry(course);
             Some((
                 RunRecorder::with_recorder(
@@ -305,7 +312,8 @@ pub fn run(v: &Vehicle, course: &Course, opts: &CompareOptions) -> anyhow::Resul
             .filter_map(|l| l.recording.take())
             .collect();
         if !recs.is_empty() {
-            let bytes = write_memory_recordings(p, &recs)?;
+            let layout = MemoryLayout::new(plant_signal_set(), OpenOn::default())?;
+            let bytes = write_memory_recordings(p, Some(&layout), &recs)?;
             written.push(format!(
                 "{} ({} laps, {:.1} MB)",
                 p.display(),

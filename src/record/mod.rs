@@ -34,7 +34,7 @@ pub use self::recorder::{
 };
 #[cfg(feature = "rerun")]
 pub use self::rerun::{
-    write_memory_recordings, MemoryRecording, OpenOn, RerunOptions, RerunRecorder,
+    write_memory_recordings, MemoryLayout, MemoryRecording, OpenOn, RerunOptions, RerunRecorder,
     DEFAULT_VIEWER_URL,
 };
 pub use self::signals::{

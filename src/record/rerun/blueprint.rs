@@ -25,6 +25,7 @@ use re_sdk::blueprint::{
     SelectionPanel, Spatial2DView, Spatial3DView, Tabs, TextLogView, TimePanel, TimeSeriesView,
     Vertical, VisualizableArchetype, VisualizerComponentMapping,
 };
+use re_sdk::external::re_log_types::BlueprintActivationCommand;
 use re_sdk::log::{Chunk, LogMsg, RowId};
 use re_sdk::{EntityPath, RecordingStream, RecordingStreamBuilder, TimePoint, Timeline};
 use re_sdk_types::blueprint::archetypes::TimeAxis;
@@ -162,6 +163,16 @@ impl Layout {
     /// blueprint store, and the activation command goes last, so the viewer never shows the
     /// layout without them.
     pub(crate) fn send(&self, rec: &RecordingStream) -> Result<(), RecordError> {
+        let (out, activation) = self.messages()?;
+        rec.send_blueprint(out, activation);
+        Ok(())
+    }
+
+    /// The messages of the blueprint store (the layout and the time axes) and the command that
+    /// activates it, as [`Layout::send`] sends them.
+    pub(crate) fn messages(
+        &self,
+    ) -> Result<(Vec<LogMsg>, BlueprintActivationCommand), RecordError> {
         let (capture, storage) = RecordingStreamBuilder::new(APP_ID)
             .memory()
             .map_err(rr_err)?;
@@ -197,7 +208,6 @@ impl Layout {
                 chunk.to_arrow_msg().map_err(rr_err)?,
             ));
         }
-        rec.send_blueprint(out, activation);
-        Ok(())
+        Ok((out, activation))
     }
 }

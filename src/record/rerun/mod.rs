@@ -35,7 +35,7 @@ use self::block::Block;
 use self::writer::{Msg, WriterConfig};
 use super::recorder::check_profile;
 use super::signals::{is_entity_path, LOOKAHEAD_X_ENTITY, LOOKAHEAD_Y_ENTITY};
-use super::{EventLevel, Pose2, RecordError, RecordSummary, Recorder, RunMeta};
+use super::{EventLevel, Pose2, RecordError, RecordSummary, Recorder, RunMeta, SignalSet};
 use crate::files::Output;
 
 /// Application id under which the viewer groups tracksim recordings.
@@ -65,6 +65,10 @@ pub struct RerunOptions {
     pub trail_seconds: f64,
     /// The timeline the viewer shows first.
     pub open_on: OpenOn,
+    /// Send the viewer layout (the blueprint) with the recording. Recordings written into one
+    /// file with [`write_memory_recordings`] share one layout instead (the viewer gives every
+    /// recording of an application the same blueprint), so theirs are recorded without.
+    pub blueprint: bool,
 }
 
 /// The timeline a recording opens on.
@@ -86,6 +90,7 @@ impl Default for RerunOptions {
             trail_rate_hz: 2.0,
             trail_seconds: 60.0,
             open_on: OpenOn::SimTime,
+            blueprint: true,
         }
     }
 }
@@ -390,6 +395,7 @@ impl Recorder for RerunRecorder {
             footprint: meta.footprint,
             open_on: o.open_on,
             live: matches!(self.target, Target::Viewer(_)),
+            blueprint: o.blueprint,
         };
         let plots = plots::plots(&meta.signals);
         let n = meta.signals.len();
@@ -539,13 +545,31 @@ impl Recorder for RerunRecorder {
 /// The storage of a recording made with [`RerunRecorder::to_memory`].
 pub struct MemoryRecording(re_sdk::sink::MemorySinkStorage);
 
+/// The viewer layout (blueprint) of recordings of `signals` opening on `open_on`, for
+/// [`write_memory_recordings`]: the recordings themselves are then made without theirs
+/// ([`RerunOptions::blueprint`]).
+pub struct MemoryLayout(Vec<re_sdk::log::LogMsg>);
+
+impl MemoryLayout {
+    /// The layout's messages: the blueprint store, then the command that activates it.
+    pub fn new(signals: SignalSet, open_on: OpenOn) -> Result<Self, RecordError> {
+        let plots = plots::plots(&signals);
+        let (mut msgs, activation) =
+            blueprint::layout(&signals, &plots, open_on, false).messages()?;
+        msgs.push(activation.into());
+        Ok(Self(msgs))
+    }
+}
+
 /// Writes finished memory recordings into one `.rrd` at `path`, each as its own recording
-/// (the viewer lists them side by side). Written beside and renamed, so a failure never leaves
-/// half a file. Uncompressed, as the files written during a run (`sink.rs`): the SDK's own
-/// `concat_memory_sinks_as_bytes` always applies LZ4, which was about 1.25 G of the bare
-/// command's 4 G recording instructions, for a file about 1.5x smaller.
+/// (the viewer lists them side by side), after `layout`, the blueprint they share. Written
+/// beside and renamed, so a failure never leaves half a file. Uncompressed, as the files
+/// written during a run (`sink.rs`): the SDK's own `concat_memory_sinks_as_bytes` always
+/// applies LZ4, which was about 1.25 G of the bare command's 4 G recording instructions, for a
+/// file about 1.5x smaller.
 pub fn write_memory_recordings(
     path: &std::path::Path,
+    layout: Option<&MemoryLayout>,
     recordings: &[MemoryRecording],
 ) -> Result<u64, RecordError> {
     use re_sdk::external::re_log_encoding::{Encoder, EncodingOptions};
@@ -559,6 +583,9 @@ pub fn write_memory_recordings(
         Vec::new(),
     )
     .map_err(|e| write_err(&e))?;
+    for msg in layout.map_or(&[][..], |l| &l.0) {
+        encoder.append(msg).map_err(|e| write_err(&e))?;
+    }
     for recording in recordings {
         // `take` flushes the recording's batcher first; the storage is not read again.
         for msg in recording.0.take() {

@@ -115,6 +115,8 @@ pub(super) struct Statics {
     pub open_on: OpenOn,
     /// True for a live viewer (the blueprint follows the newest data).
     pub live: bool,
+    /// Send the blueprint ([`super::RerunOptions::blueprint`]).
+    pub blueprint: bool,
 }
 
 /// Writes the recording name, the scene, the trail and look-ahead styles and the blueprint
@@ -132,7 +134,10 @@ fn write_statics(rec: &RecordingStream, cfg: &WriterConfig) -> Result<(), Record
     };
     log_scene(rec, &meta, cfg.exaggeration)?;
     log_temporal_styles(rec)?;
-    layout(&cfg.signals, &cfg.plots, s.open_on, s.live).send(rec)
+    if s.blueprint {
+        layout(&cfg.signals, &cfg.plots, s.open_on, s.live).send(rec)?;
+    }
+    Ok(())
 }
 
 /// Course distance, m, to the `distance_cm` timeline's integer.
