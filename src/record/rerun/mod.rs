@@ -563,7 +563,8 @@ impl MemoryLayout {
 
 /// Writes finished memory recordings into one `.rrd` at `path`, each as its own recording
 /// (the viewer lists them side by side), after `layout`, the blueprint they share. Written
-/// beside and renamed, so a failure never leaves half a file. Uncompressed, as the files
+/// under the partial name and renamed ([`crate::files`]), so a failure never replaces a good
+/// file with half a new one. Uncompressed, as the files
 /// written during a run (`sink.rs`): the SDK's own `concat_memory_sinks_as_bytes` always
 /// applies LZ4, which was about 1.25 G of the bare command's 4 G recording instructions, for a
 /// file about 1.5x smaller.
@@ -577,10 +578,13 @@ pub fn write_memory_recordings(
         path: path.to_path_buf(),
         message: e.to_string(),
     };
+    // Streamed to the partial file (no copy of the whole file in memory), renamed at the end.
+    let out = Output::new(path);
+    let file = std::fs::File::create(out.write_path()).map_err(|e| write_err(&e))?;
     let mut encoder = Encoder::new_eager(
         re_build_info::CrateVersion::LOCAL,
         EncodingOptions::PROTOBUF_UNCOMPRESSED,
-        Vec::new(),
+        std::io::BufWriter::new(file),
     )
     .map_err(|e| write_err(&e))?;
     for msg in layout.map_or(&[][..], |l| &l.0) {
@@ -593,9 +597,15 @@ pub fn write_memory_recordings(
         }
     }
     encoder.finish().map_err(|e| write_err(&e))?;
-    let bytes = encoder.into_inner().map_err(|e| write_err(&e))?;
-    crate::files::write_replacing(path, &bytes).map_err(|e| write_err(&e))?;
-    Ok(bytes.len() as u64)
+    let file = encoder
+        .into_inner()
+        .map_err(|e| write_err(&e))?
+        .into_inner()
+        .map_err(|e| write_err(&e.error()))?;
+    let bytes = file.metadata().map_err(|e| write_err(&e))?.len();
+    drop(file);
+    out.commit().map_err(|e| write_err(&e))?;
+    Ok(bytes)
 }
 
 impl Drop for RerunRecorder {
