@@ -82,6 +82,48 @@ fn steady_tables_agree_with_the_dynamic_model_at_steady_state_within_one_percent
     }
 }
 
+/// The table's entries are solved when first read: at a node the value is the steady solve's
+/// (to the round-off of locating the node on the axis), only the entries read are solved, and a
+/// Table 1 run reads a minority of them.
+#[test]
+fn table_entries_are_solved_when_read_and_are_the_steady_solves() {
+    let v = Vehicle::bradley().unwrap();
+    let surface = v.surface(v.default_surface).unwrap();
+    let course = Course::builtin("munson").unwrap();
+    let targets = [15.0, 30.0, 50.0];
+    let m = QuasiModel::for_targets(&v, &surface, &course, &targets, 2).unwrap();
+    let before = m.tables.stats();
+    assert_eq!(
+        before.computed, 0,
+        "nothing is solved before a lap reads it"
+    );
+    let axes = *m.tables.axes();
+    let (speed, grade, k) = (
+        axes.speed_mps.node(9),
+        axes.grade.node(3),
+        axes.curvature_per_m.node(2),
+    );
+    let (f, _, from_table) = m.tables.fuel_lph(&v, speed, grade, k).unwrap();
+    assert!(from_table);
+    let exact = steady_point_scan(&v, speed, grade, 1.0 / k, &surface, QUASI_THROTTLE_SCAN);
+    assert!(
+        (f / exact.fuel_rate_lph - 1.0).abs() < 1e-12,
+        "{f} vs {}",
+        exact.fuel_rate_lph
+    );
+    // a point at the nodes reads its cell's eight corners
+    assert_eq!(m.tables.stats().computed, 8);
+    quasi_table(&m, &course, &targets, Start::Standing).unwrap();
+    let after = m.tables.stats();
+    assert_eq!(after.entries, axes.len());
+    assert!(
+        after.computed > 8 && 2 * after.computed < after.entries,
+        "{} of {} entries solved",
+        after.computed,
+        after.entries
+    );
+}
+
 #[test]
 fn the_coarse_throttle_scan_finds_the_same_points_as_the_fine_one() {
     let v = Vehicle::bradley().unwrap();

@@ -77,8 +77,12 @@ pub fn run(vehicle: &VehicleSource, args: &QuasiArgs) -> anyhow::Result<()> {
     }
     print_table(&rep.table, args.turn_limit_g);
     println!(
-        "{} steady points ({} infeasible) in {:.2} s; whole run {:.2} s",
-        rep.tables.entries, rep.tables.infeasible, rep.tables.build_s, rep.wall_time_s
+        "{} of {} steady points solved ({} infeasible), speed limits in {:.2} s; whole run {:.2} s",
+        rep.tables.computed,
+        rep.tables.entries,
+        rep.tables.infeasible,
+        rep.tables.build_s,
+        rep.wall_time_s
     );
     Ok(())
 }

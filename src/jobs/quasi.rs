@@ -13,7 +13,7 @@ pub struct QuasiReport {
     /// Course, start and the rows.
     #[serde(flatten)]
     pub table: QuasiTable,
-    /// How the steady-state tables were built.
+    /// The steady-state tables: size, entries the laps solved, build time.
     pub tables: TableStats,
     /// The lateral cap in turns, g (`null`: none, the paper's method).
     pub turn_limit_g: Option<f64>,
@@ -41,7 +41,7 @@ pub fn run(
     let table = quasi_table(&model, course, speeds_kph, start)?;
     Ok(QuasiReport {
         table,
-        tables: *model.tables.stats(),
+        tables: model.tables.stats(),
         turn_limit_g,
         wall_time_s: wall.elapsed().as_secs_f64(),
     })

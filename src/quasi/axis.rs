@@ -65,6 +65,14 @@ impl Axis {
 /// Trilinear interpolation in a table stored `[a][b][c]` (c fastest) over axes `ax`; `None`
 /// when any of the eight corners is NaN (an infeasible point).
 pub fn trilinear(values: &[f64], ax: [&Axis; 3], x: [f64; 3]) -> Option<f64> {
+    trilinear_with(ax, x, |i| values[i])
+}
+
+/// [`trilinear`] reading the corner at flat index `i` (`[a][b][c]`, c fastest) from `value(i)`:
+/// for a table whose entries are computed when first read. The same arithmetic in the same
+/// order, so the same bits.
+#[inline]
+pub fn trilinear_with(ax: [&Axis; 3], x: [f64; 3], value: impl Fn(usize) -> f64) -> Option<f64> {
     let (ia, ta) = ax[0].locate(x[0]);
     let (ib, tb) = ax[1].locate(x[1]);
     let (ic, tc) = ax[2].locate(x[2]);
@@ -74,7 +82,7 @@ pub fn trilinear(values: &[f64], ax: [&Axis; 3], x: [f64; 3]) -> Option<f64> {
         for (db, wb) in corner(ib, tb, nb) {
             for (dc, wc) in corner(ic, tc, nc) {
                 let w = wa * wb * wc;
-                let v = values[(da * nb + db) * nc + dc];
+                let v = value((da * nb + db) * nc + dc);
                 if v.is_nan() {
                     return None;
                 }

@@ -3,18 +3,22 @@
 //! the highest steady speed on each grade, and the highest steady speed in each turn.
 //!
 //! Every entry is a [`steady_point`](crate::analysis::steady::steady_point_scan): the dynamic model
-//! with all accelerations zero. Curvature is tabulated rather than radius because the fuel rate
+//! with all accelerations zero. An entry is solved when a lap first reads it and kept for every
+//! later read: the laps read the table only at capped metres (at the target, on a grade or in a
+//! turn at its limit; recovering metres read the full-throttle table), so of the Munson tables'
+//! 2,310 entries the eight Table 1 targets read about 650, one target about 100. The values
+//! are the same bits as a table filled in advance. Curvature is tabulated rather than radius because the fuel rate
 //! is smooth in `kappa = 1/R` down to straight running (`kappa = 0`), where `R` is infinite.
 //! Points the vehicle cannot hold are NaN; the lap calculation never asks for them because its
 //! speed is capped by the speed-on-grade and speed-in-turn tables, and at a cap it falls back
 //! to an exact steady solve (see [`SteadyTables::fuel_lph`]).
 
 use rustc_hash::FxHashMap;
-use std::sync::Mutex;
+use std::sync::{Mutex, OnceLock};
 
 use serde::Serialize;
 
-use super::axis::{trilinear, Axis};
+use super::axis::{trilinear_with, Axis};
 use crate::analysis::steady::{
     steady_fuel_rate_lph_scan, steady_point_feasible, QUASI_THROTTLE_SCAN,
 };
@@ -138,14 +142,17 @@ impl TableAxes {
     }
 }
 
-/// Counts of a table build, for reports.
+/// Counts of a table, for reports.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct TableStats {
     /// Table entries (steady points).
     pub entries: usize,
-    /// Entries the vehicle cannot hold.
+    /// Entries solved so far (each when a lap first read it).
+    pub computed: usize,
+    /// Solved entries the vehicle cannot hold.
     pub infeasible: usize,
-    /// Wall time of the build, s.
+    /// Wall time of the build (the speed limits; the entries are solved as the laps read
+    /// them), s.
     pub build_s: f64,
 }
 
@@ -160,13 +167,15 @@ type ExactSolves = FxHashMap<[u64; 3], Option<(f64, f64)>>;
 pub struct SteadyTables {
     axes: TableAxes,
     surface: Surface,
-    /// Fuel rate, L/h, `[speed][grade][curvature]`; NaN where infeasible.
-    fuel_lph: Vec<f64>,
+    /// Fuel rate, L/h, `[speed][grade][curvature]`; NaN where infeasible; empty until first
+    /// read.
+    fuel_lph: Vec<OnceLock<f64>>,
     /// Highest steady straight speed per grade node, m/s (0 if the grade cannot be climbed).
     speed_on_grade_mps: Vec<f64>,
     /// Highest steady level speed per curvature node, m/s.
     speed_in_turn_mps: Vec<f64>,
-    stats: TableStats,
+    /// Wall time of the build, s.
+    build_s: f64,
     /// Exact solves done so far. The laps at every target meet the same capped points (a cap
     /// depends on the grade and the curvature, not on the target), so each is solved once per
     /// process; the result is the same function of its inputs either way.
@@ -181,7 +190,7 @@ impl Clone for SteadyTables {
             fuel_lph: self.fuel_lph.clone(),
             speed_on_grade_mps: self.speed_on_grade_mps.clone(),
             speed_in_turn_mps: self.speed_in_turn_mps.clone(),
-            stats: self.stats,
+            build_s: self.build_s,
             exact: Mutex::new(self.exact_solves().clone()),
         }
     }
@@ -217,23 +226,11 @@ fn highest_speed(ok: impl Fn(f64) -> bool) -> f64 {
 }
 
 impl SteadyTables {
-    /// Fills the tables on `threads` threads (results do not depend on the count).
+    /// Builds the speed limits on `threads` threads (results do not depend on the count); the
+    /// fuel-rate entries are solved as they are first read ([`SteadyTables::fuel_lph`]).
     pub fn build(v: &Vehicle, surface: &Surface, axes: TableAxes, threads: usize) -> Self {
         let t0 = std::time::Instant::now();
-        let steady = |speed: f64, grade: f64, k: f64| {
-            steady_fuel_rate_lph_scan(v, speed, grade, radius(k), surface, QUASI_THROTTLE_SCAN)
-        };
         let (ng, nk) = (axes.grade.n, axes.curvature_per_m.n);
-        let fuel_lph = crate::parallel::map(axes.len(), threads, |i| {
-            let (iv, rest) = (i / (ng * nk), i % (ng * nk));
-            let (ig, ik) = (rest / nk, rest % nk);
-            steady(
-                axes.speed_mps.node(iv),
-                axes.grade.node(ig),
-                axes.curvature_per_m.node(ik),
-            )
-            .unwrap_or(f64::NAN)
-        });
         // The limits need only whether a point can be held, not its throttle.
         let holds = |speed: f64, grade: f64, k: f64| {
             steady_point_feasible(v, speed, grade, radius(k), surface, QUASI_THROTTLE_SCAN)
@@ -247,20 +244,36 @@ impl SteadyTables {
                 highest_speed(|s| holds(s, 0.0, k))
             }
         });
-        let infeasible = fuel_lph.iter().filter(|x| x.is_nan()).count();
         Self {
             axes,
             surface: *surface,
             speed_on_grade_mps: limits[..ng].to_vec(),
             speed_in_turn_mps: limits[ng..].to_vec(),
-            stats: TableStats {
-                entries: fuel_lph.len(),
-                infeasible,
-                build_s: t0.elapsed().as_secs_f64(),
-            },
-            fuel_lph,
+            fuel_lph: (0..axes.len()).map(|_| OnceLock::new()).collect(),
+            build_s: t0.elapsed().as_secs_f64(),
             exact: Mutex::new(FxHashMap::default()),
         }
+    }
+
+    /// Entry `i` (`[speed][grade][curvature]`, curvature fastest), solved on first read: the
+    /// steady fuel rate at the nodes, L/h, NaN where the vehicle cannot hold them.
+    #[inline]
+    fn entry(&self, v: &Vehicle, i: usize) -> f64 {
+        *self.fuel_lph[i].get_or_init(|| {
+            let ax = &self.axes;
+            let (ng, nk) = (ax.grade.n, ax.curvature_per_m.n);
+            let (iv, rest) = (i / (ng * nk), i % (ng * nk));
+            let (ig, ik) = (rest / nk, rest % nk);
+            steady_fuel_rate_lph_scan(
+                v,
+                ax.speed_mps.node(iv),
+                ax.grade.node(ig),
+                radius(ax.curvature_per_m.node(ik)),
+                &self.surface,
+                QUASI_THROTTLE_SCAN,
+            )
+            .unwrap_or(f64::NAN)
+        })
     }
 
     /// The memo of exact solves (a poisoned lock only means another thread panicked mid-insert
@@ -274,19 +287,22 @@ impl SteadyTables {
         &self.axes
     }
 
-    /// Build counts and time.
-    pub fn stats(&self) -> &TableStats {
-        &self.stats
+    /// Entry counts so far and the build time.
+    pub fn stats(&self) -> TableStats {
+        let solved = self.fuel_lph.iter().filter_map(|e| e.get());
+        let (computed, infeasible) =
+            solved.fold((0, 0), |(n, bad), x| (n + 1, bad + usize::from(x.is_nan())));
+        TableStats {
+            entries: self.fuel_lph.len(),
+            computed,
+            infeasible,
+            build_s: self.build_s,
+        }
     }
 
     /// The surface the tables were built on.
     pub fn surface(&self) -> &Surface {
         &self.surface
-    }
-
-    /// The raw fuel-rate table, L/h, `[speed][grade][curvature]` (NaN = infeasible).
-    pub fn fuel_table_lph(&self) -> &[f64] {
-        &self.fuel_lph
     }
 
     /// Highest steady straight speed on `grade`, m/s (interpolated between grade nodes).
@@ -329,7 +345,7 @@ impl SteadyTables {
             &self.axes.grade,
             &self.axes.curvature_per_m,
         ];
-        if let Some(f) = trilinear(&self.fuel_lph, ax, [speed, grade, k.abs()]) {
+        if let Some(f) = trilinear_with(ax, [speed, grade, k.abs()], |i| self.entry(v, i)) {
             return Some((f, speed, true));
         }
         let key = [speed.to_bits(), grade.to_bits(), k.abs().to_bits()];
