@@ -155,6 +155,17 @@ pub struct QuasiModel<'v> {
 /// line depends only on the end of the course).
 const FLYING_PASSES: usize = 2;
 
+/// The speed limits at each sample of a course for one steering setting, m/s: the highest
+/// steady speed on its grade and, with steering, in its turn (infinite without). They depend on
+/// the course, the tables and the steering switch, not on the target, so a table of targets
+/// computes them once per setting ([`QuasiModel::metre_limits`]).
+#[derive(Debug, Clone)]
+pub struct MetreLimits {
+    steering: bool,
+    grade_mps: Vec<f64>,
+    turn_mps: Vec<f64>,
+}
+
 impl QuasiModel<'_> {
     /// The quasi-dynamic lap of `course` at `target_mps`, with or without `steering`.
     pub fn lap(
@@ -164,18 +175,20 @@ impl QuasiModel<'_> {
         steering: bool,
         start: Start,
     ) -> Result<QuasiLap, QuasiError> {
-        if !(target_mps.is_finite() && target_mps > 0.0) {
-            return Err(QuasiError::BadTarget(mps_to_kph(target_mps)));
-        }
+        let limits = self.metre_limits(course, steering)?;
+        self.lap_within(course, &limits, target_mps, start)
+    }
+
+    /// The speed limits of every sample of `course` with or without `steering`; an error at
+    /// the first grade the vehicle cannot climb.
+    pub fn metre_limits(&self, course: &Course, steering: bool) -> Result<MetreLimits, QuasiError> {
         let (st, g, k) = (
             course.stations_m(),
             course.grade(),
             course.curvature_per_m(),
         );
         let n = st.len();
-        let kappa = |i: usize| if steering { k[i].abs() } else { 0.0 };
-        // the cap at each sample
-        let mut cap = Vec::with_capacity(n);
+        let (mut grade_mps, mut turn_mps) = (Vec::with_capacity(n), Vec::with_capacity(n));
         for i in 0..n {
             let vg = self.tables.speed_on_grade_mps(g[i]);
             if vg <= 0.0 {
@@ -192,15 +205,46 @@ impl QuasiModel<'_> {
             } else {
                 f64::INFINITY
             };
-            let (v, lim) = if target_mps <= vg.min(vt) {
-                (target_mps, Limit::Target)
-            } else if vg <= vt {
-                (vg, Limit::Grade)
-            } else {
-                (vt, Limit::Turn)
-            };
-            cap.push((v, lim));
+            grade_mps.push(vg);
+            turn_mps.push(vt);
         }
+        Ok(MetreLimits {
+            steering,
+            grade_mps,
+            turn_mps,
+        })
+    }
+
+    /// [`QuasiModel::lap`] within limits from [`QuasiModel::metre_limits`] for this `course`
+    /// (they carry the steering setting).
+    pub fn lap_within(
+        &self,
+        course: &Course,
+        limits: &MetreLimits,
+        target_mps: f64,
+        start: Start,
+    ) -> Result<QuasiLap, QuasiError> {
+        if !(target_mps.is_finite() && target_mps > 0.0) {
+            return Err(QuasiError::BadTarget(mps_to_kph(target_mps)));
+        }
+        let k = course.curvature_per_m();
+        let steering = limits.steering;
+        let kappa = |i: usize| if steering { k[i].abs() } else { 0.0 };
+        // the cap at each sample
+        let cap: Vec<(f64, Limit)> = limits
+            .grade_mps
+            .iter()
+            .zip(&limits.turn_mps)
+            .map(|(&vg, &vt)| {
+                if target_mps <= vg.min(vt) {
+                    (target_mps, Limit::Target)
+                } else if vg <= vt {
+                    (vg, Limit::Grade)
+                } else {
+                    (vt, Limit::Turn)
+                }
+            })
+            .collect();
         let passes = match start {
             Start::Standing => 1,
             Start::Flying => FLYING_PASSES,

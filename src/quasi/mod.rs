@@ -17,7 +17,7 @@ pub mod recovery;
 pub mod table1;
 pub mod tables;
 
-pub use lap::{Limit, ProfilePoint, QuasiError, QuasiLap, QuasiModel, Start};
+pub use lap::{Limit, MetreLimits, ProfilePoint, QuasiError, QuasiLap, QuasiModel, Start};
 pub use recovery::Recovery;
 pub use table1::{quasi_table, QuasiRow, QuasiTable};
 pub use tables::{SteadyTables, TableAxes, TableResolution};

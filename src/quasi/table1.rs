@@ -52,10 +52,14 @@ pub fn quasi_table(
     start: Start,
 ) -> Result<QuasiTable, QuasiError> {
     let mut rows = Vec::with_capacity(targets_kph.len());
+    let (straight, turning) = (
+        model.metre_limits(course, false)?,
+        model.metre_limits(course, true)?,
+    );
     for &t in targets_kph {
         let v = kph_to_mps(t);
-        let no = model.lap(course, v, false, start)?;
-        let st = model.lap(course, v, true, start)?;
+        let no = model.lap_within(course, &straight, v, start)?;
+        let st = model.lap_within(course, &turning, v, start)?;
         rows.push(QuasiRow {
             target_kph: t,
             no_steer: side(&no),
