@@ -82,12 +82,24 @@ fn scalar_column(
     descriptor: ComponentDescriptor,
 ) -> SerializedComponentColumn {
     let k = rows.len();
-    let mut values = Vec::with_capacity(b.rows() * k);
-    for row in b.values.chunks_exact(n_signals) {
-        values.extend(rows.iter().map(|&j| row[j]));
+    // Filled in place (one slice of `k` per row), not grown value by value.
+    let mut values = vec![0.0; b.rows() * k];
+    if k > 0 {
+        for (out, row) in values
+            .chunks_exact_mut(k)
+            .zip(b.values.chunks_exact(n_signals))
+        {
+            for (o, &j) in out.iter_mut().zip(rows) {
+                *o = row[j];
+            }
+        }
     }
     let field = Field::new_list_field(DataType::Float64, true);
-    let offsets = OffsetBuffer::from_lengths(std::iter::repeat_n(k, b.rows()));
+    // Every row holds `k` values: the offsets are 0, k, 2k, ... (what `from_lengths` would
+    // give, without its checked running sum; `OffsetBuffer::new` still checks them).
+    let step = i32::try_from(k).expect("a plot has far fewer than 2^31 signals");
+    let offsets: Vec<i32> = (0..=b.rows() as i32).map(|i| i * step).collect();
+    let offsets = OffsetBuffer::new(offsets.into());
     let list = ListArray::new(
         Arc::new(field),
         offsets,
