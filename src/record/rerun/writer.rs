@@ -13,7 +13,9 @@ use std::collections::VecDeque;
 use std::sync::Arc;
 
 use crossbeam::channel::{Receiver, Sender};
-use re_sdk::external::arrow::array::{Float64Array, ListArray};
+use re_sdk::external::arrow::array::{
+    Array, FixedSizeListArray, Float32Array, Float64Array, ListArray,
+};
 use re_sdk::external::arrow::buffer::OffsetBuffer;
 use re_sdk::external::arrow::datatypes::{DataType, Field};
 use re_sdk::log::TimeColumn;
@@ -23,7 +25,9 @@ use re_sdk::{
 use re_sdk_types::archetypes::{
     LineStrips2D, LineStrips3D, Points2D, Points3D, Scalars, TextLog, Transform3D,
 };
-use re_sdk_types::components::{LineStrip2D, LineStrip3D, Scalar};
+use re_sdk_types::components::{
+    LineStrip2D, LineStrip3D, Position2D, Position3D, RotationQuat, Scalar, Translation3D,
+};
 
 use super::block::Block;
 use super::blueprint::layout;
@@ -107,6 +111,33 @@ fn scalar_column(
         None,
     );
     SerializedComponentColumn::new(list, descriptor)
+}
+
+/// A column of one fixed-size `f32` vector per row (`N` = 2 or 3 for positions and
+/// translations, 4 for quaternions) typed as component `C`: the list array of unit batches the
+/// archetype builders make (`columns_of_unit_batches`), assembled straight from the values. The
+/// builders serialize value by value through the generic path, several hundred instructions
+/// per row.
+fn vector_column<C: Component, const N: usize>(
+    vectors: impl ExactSizeIterator<Item = [f32; N]>,
+    descriptor: ComponentDescriptor,
+) -> Result<SerializedComponentColumn, RecordError> {
+    let DataType::FixedSizeList(item, size) = C::arrow_datatype() else {
+        return Err(rr_err(format!("{} is not a fixed-size list", C::name())));
+    };
+    if usize::try_from(size).ok() != Some(N) {
+        return Err(rr_err(format!("{} has {size} values, not {N}", C::name())));
+    }
+    let rows = vectors.len();
+    let mut values = Vec::with_capacity(rows * N);
+    for v in vectors {
+        values.extend_from_slice(&v);
+    }
+    let inner = FixedSizeListArray::new(item, size, Arc::new(Float32Array::from(values)), None);
+    let field = Field::new_list_field(inner.data_type().clone(), true);
+    let offsets = OffsetBuffer::from_lengths(std::iter::repeat_n(1, rows));
+    let list = ListArray::new(Arc::new(field), offsets, Arc::new(inner), None);
+    Ok(SerializedComponentColumn::new(list, descriptor))
 }
 
 /// The component a plot is written to: named by the plot, typed as Rerun's `Scalar` so the
@@ -241,28 +272,36 @@ impl Writer {
 
     fn poses(&self, b: &Block, t: &TimeColumn, d: &TimeColumn) -> Result<(), RecordError> {
         let ex = self.cfg.exaggeration;
-        let quats: Vec<_> = b
+        let quats: Vec<[f32; 4]> = b
             .pose
             .iter()
-            .map(|p| heading_quaternion(p.heading))
+            .map(|p| heading_quaternion(p.heading).0)
             .collect();
-        let world = Transform3D::update_fields()
-            .with_many_translation(
+        let quaternion = || {
+            vector_column::<RotationQuat, 4>(
+                quats.iter().copied(),
+                Transform3D::descriptor_quaternion(),
+            )
+        };
+        let world = [
+            vector_column::<Translation3D, 3>(
                 b.pose
                     .iter()
                     .map(|p| [p.x as f32, p.y as f32, (p.z * ex) as f32]),
-            )
-            .with_many_quaternion(quats.iter().copied())
-            .columns_of_unit_batches()
-            .map_err(rr_err)?;
+                Transform3D::descriptor_translation(),
+            )?,
+            quaternion()?,
+        ];
         self.rec
             .send_columns(WORLD_VEHICLE, [t.clone(), d.clone()], world)
             .map_err(rr_err)?;
-        let map = Transform3D::update_fields()
-            .with_many_translation(b.pose.iter().map(|p| [p.x as f32, p.y as f32, 0.0]))
-            .with_many_quaternion(quats)
-            .columns_of_unit_batches()
-            .map_err(rr_err)?;
+        let map = [
+            vector_column::<Translation3D, 3>(
+                b.pose.iter().map(|p| [p.x as f32, p.y as f32, 0.0]),
+                Transform3D::descriptor_translation(),
+            )?,
+            quaternion()?,
+        ];
         self.rec
             .send_columns(MAP_VEHICLE, [t.clone(), d.clone()], map)
             .map_err(rr_err)
@@ -287,25 +326,25 @@ impl Writer {
         let t = TimeColumn::new_duration_secs(SIM_TIME, rows.iter().map(|&i| b.time_s[i]));
         let d = TimeColumn::new_sequence(DISTANCE_CM, rows.iter().map(|&i| to_cm(b.distance_m[i])));
         let ex = self.cfg.exaggeration;
-        let p3 = Points3D::update_fields()
-            .with_positions(rows.iter().map(|&i| {
+        let p3 = vector_column::<Position3D, 3>(
+            rows.iter().map(|&i| {
                 let (x, y) = xy(i);
                 [x as f32, y as f32, (b.pose[i].z * ex) as f32]
-            }))
-            .columns_of_unit_batches()
-            .map_err(rr_err)?;
+            }),
+            Points3D::descriptor_positions(),
+        )?;
         self.rec
-            .send_columns(WORLD_LOOKAHEAD, [t.clone(), d.clone()], p3)
+            .send_columns(WORLD_LOOKAHEAD, [t.clone(), d.clone()], [p3])
             .map_err(rr_err)?;
-        let p2 = Points2D::update_fields()
-            .with_positions(rows.iter().map(|&i| {
+        let p2 = vector_column::<Position2D, 2>(
+            rows.iter().map(|&i| {
                 let (x, y) = xy(i);
                 [x as f32, y as f32]
-            }))
-            .columns_of_unit_batches()
-            .map_err(rr_err)?;
+            }),
+            Points2D::descriptor_positions(),
+        )?;
         self.rec
-            .send_columns(MAP_LOOKAHEAD, [t, d], p2)
+            .send_columns(MAP_LOOKAHEAD, [t, d], [p2])
             .map_err(rr_err)
     }
 
