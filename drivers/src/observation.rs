@@ -55,6 +55,8 @@ impl Controls {
     /// The controls with every value clamped to its physical range, NaN mapped to zero.
     #[inline]
     pub fn clamped(self) -> Self {
+        // inlined: the simulation step clamps its controls twice per step
+        #[inline]
         fn c(v: f64, lo: f64, hi: f64) -> f64 {
             if v.is_nan() {
                 0.0

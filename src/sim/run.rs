@@ -216,13 +216,14 @@ impl<'v> Simulation<'v> {
                     self.controller.e_avg + self.controller.d,
                 ],
             })?;
-        for (i, d) in self.deriv.iter().enumerate() {
-            if !d.is_finite() {
-                return Err(SimError::NonFinite {
-                    t_s: t,
-                    what: STATE_NAMES[i],
-                });
-            }
+        // One pass without early exit over all derivatives (it compiles to a few vector
+        // compares); the first bad one is looked for only when there is one.
+        if !self.deriv.iter().fold(true, |ok, d| ok & d.is_finite()) {
+            let i = self.deriv.iter().position(|d| !d.is_finite()).unwrap_or(0);
+            return Err(SimError::NonFinite {
+                t_s: t,
+                what: STATE_NAMES[i],
+            });
         }
         self.ab.step(&mut self.state.y, &self.deriv, self.dt_s);
         self.state.t += self.dt_s;

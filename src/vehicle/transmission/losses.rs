@@ -145,8 +145,10 @@ struct MeshRow {
 }
 
 /// Rows handled together: the same coefficient of every row side by side, so the step loop's
-/// dot products run across rows in vector registers.
-const LANES: usize = 8;
+/// dot products run across rows in vector registers. Four rather than eight: the compiler takes
+/// a block in 128-bit pairs either way, and with eight rows it ran out of registers and spilled
+/// the partial sums to the stack.
+const LANES: usize = 4;
 
 /// Up to [`LANES`] mesh rows stored coefficient by coefficient (rows past the last are zero and
 /// add nothing).

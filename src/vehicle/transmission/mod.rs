@@ -213,16 +213,19 @@ impl Transmission {
                 let u = [w_e, ratios.motor[0] * w_e, ratios.motor[1] * w_e];
                 let ports = ideal.port_torques(e, t_out);
                 let (planetary_w, gears_w) = self.range_losses[r].mesh_losses_w(&ports, u);
-                let hsu_w = [0, 1].map(|s| {
+                // Written out per side: `[0, 1].map(..)` stayed an out-of-line call in the step.
+                let hsu_loss = |s: usize| {
                     self.hsu[s].loss_w(
                         ideal.motor_nm[s],
                         ratios.pump[s] * w_e,
                         ratios.motor[s] * w_e,
                     )
-                });
+                };
+                let hsu_w = [hsu_loss(0), hsu_loss(1)];
                 let fd_loss = 1.0 - self.fixed.final_drive_efficiency;
-                let final_drive_w =
-                    [0, 1].map(|s| fd_loss * (t_out[s] * ratios.output[s] * w_e).abs());
+                let final_drive_loss =
+                    |s: usize| fd_loss * (t_out[s] * ratios.output[s] * w_e).abs();
+                let final_drive_w = [final_drive_loss(0), final_drive_loss(1)];
                 LossBreakdown {
                     planetary_w,
                     gears_w,
