@@ -195,13 +195,15 @@ impl Driver for PathFollower {
         self.hint = Some(proj.station_m);
         let v = obs.speed_mps;
         // Lateral.
-        let ahead = path.point_at(proj.station_m + v.max(0.0) * p.feedforward_time_s);
+        // Only the curvature ahead and the look-ahead position are read: the path gives them
+        // without interpolating whole points (two lookups per update).
+        let curvature_ahead = path.curvature_at(proj.station_m + v.max(0.0) * p.feedforward_time_s);
         let psi_e = wrap_angle(proj.heading_error_rad);
         let e = proj.lateral_m;
         let correction = (psi_e
             + (p.cross_track_gain * e / (v.abs() + p.softening_speed_mps)).atan())
             / p.heading_time_constant_s;
-        let yaw_cmd = v * ahead.curvature_per_m - correction;
+        let yaw_cmd = v * curvature_ahead - correction;
         if self.yoke.abs() > GAIN_LEARN_MIN_YOKE && v.abs() > p.softening_speed_mps {
             let g = obs.yaw_rate_rps / self.yoke;
             if g > 0.0 {
@@ -229,13 +231,14 @@ impl Driver for PathFollower {
             _ => self.plan = State::new(0.0, v_allow, 0.0),
         }
         let u = self.speed_pid.update(self.plan.velocity, v, dt);
-        let look = path.point_at(proj.station_m + (v.max(0.0) * p.feedforward_time_s).max(1.0));
+        let (look_x, look_y) =
+            path.position_at(proj.station_m + (v.max(0.0) * p.feedforward_time_s).max(1.0));
         self.telemetry = DriverTelemetry {
             target_speed_mps: self.plan.velocity,
             cross_track_m: e,
             heading_error_rad: psi_e,
-            lookahead_x_m: look.x_m,
-            lookahead_y_m: look.y_m,
+            lookahead_x_m: look_x,
+            lookahead_y_m: look_y,
             station_m: proj.station_m,
         };
         Controls::from_longitudinal(u, self.yoke)

@@ -48,6 +48,20 @@ pub trait PathPreview: Sync {
     /// interpolated between the stored samples.
     fn point_at(&self, station_m: f64) -> PathPoint;
 
+    /// The signed curvature at `station_m`, 1/m: the bits of `point_at(station_m)`'s, which a
+    /// path may give without interpolating the point's other fields (a driver's curvature
+    /// preview needs only this).
+    fn curvature_at(&self, station_m: f64) -> f64 {
+        self.point_at(station_m).curvature_per_m
+    }
+
+    /// East and north at `station_m`, m: the bits of `point_at(station_m)`'s, which a path may
+    /// give without interpolating the point's other fields.
+    fn position_at(&self, station_m: f64) -> (f64, f64) {
+        let p = self.point_at(station_m);
+        (p.x_m, p.y_m)
+    }
+
     /// Projects a pose onto the centreline. `hint_station_m` is the station found last time;
     /// with it the search is local and costs constant time, without it the whole path is searched.
     fn project(
@@ -96,6 +110,14 @@ impl PathPreview for ProjectedPath<'_> {
 
     fn point_at(&self, station_m: f64) -> PathPoint {
         self.path.point_at(station_m)
+    }
+
+    fn curvature_at(&self, station_m: f64) -> f64 {
+        self.path.curvature_at(station_m)
+    }
+
+    fn position_at(&self, station_m: f64) -> (f64, f64) {
+        self.path.position_at(station_m)
     }
 
     /// The stored projection when the pose is the stored one, bit for bit (the hint then only

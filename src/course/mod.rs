@@ -466,6 +466,14 @@ impl PathPreview for Course {
         projection::point_at(&self.samples, station_m)
     }
 
+    fn curvature_at(&self, station_m: f64) -> f64 {
+        projection::curvature_at(&self.samples, station_m)
+    }
+
+    fn position_at(&self, station_m: f64) -> (f64, f64) {
+        projection::position_at(&self.samples, station_m)
+    }
+
     fn project(
         &self,
         x_m: f64,

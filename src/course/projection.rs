@@ -90,15 +90,35 @@ fn locate(s: &Samples, station_m: f64) -> (usize, f64) {
     (j, (f - j as f64).clamp(0.0, 1.0))
 }
 
-/// The interpolated centreline point at `station_m`.
+/// `v` interpolated at fraction `t` of segment `j` (samples `j`, `j + 1`).
+#[inline(always)]
+fn lerp(v: &[f64], j: usize, t: f64) -> f64 {
+    // one bounds check per array: the two samples as a slice of two
+    let w = &v[j..j + 2];
+    w[0] + t * (w[1] - w[0])
+}
+
+/// The curvature of [`point_at`] at `station_m` (the same bits), without the point's other
+/// fields.
 #[inline]
+pub(crate) fn curvature_at(s: &Samples, station_m: f64) -> f64 {
+    let (j, t) = locate(s, station_m);
+    lerp(&s.curvature_per_m, j, t)
+}
+
+/// The east and north of [`point_at`] at `station_m` (the same bits), without the point's other
+/// fields.
+#[inline]
+pub(crate) fn position_at(s: &Samples, station_m: f64) -> (f64, f64) {
+    let (j, t) = locate(s, station_m);
+    (lerp(&s.x_m, j, t), lerp(&s.y_m, j, t))
+}
+
+/// The interpolated centreline point at `station_m`.
+#[inline(always)] // compiled into the AVX projection, whose foot point it is
 pub(crate) fn point_at(s: &Samples, station_m: f64) -> PathPoint {
     let (j, t) = locate(s, station_m);
-    // one bounds check per array: the two samples as a slice of two
-    let lerp = |v: &[f64]| {
-        let w = &v[j..j + 2];
-        w[0] + t * (w[1] - w[0])
-    };
+    let lerp = |v: &[f64]| lerp(v, j, t);
     let h = &s.heading_rad[j..j + 2];
     let h0 = h[0];
     PathPoint {
@@ -278,6 +298,28 @@ mod tests {
         let (g, gcost) = project(&s, x, y, 0.0, None);
         assert_eq!(gcost, s.intervals());
         assert!((g.station_m - p.station_m).abs() < 1e-9);
+    }
+
+    #[test]
+    fn curvature_and_position_are_the_bits_of_point_at() {
+        let mut s = circle();
+        // a curvature that varies along the loop, so interpolation shows
+        for (k, c) in s.curvature_per_m.iter_mut().enumerate() {
+            *c = 0.05 * (0.1 * k as f64).sin();
+        }
+        let len = s.length_m();
+        for i in -200..=1400 {
+            let st = i as f64 * 0.1003;
+            for st in [st, st + len, len] {
+                let p = point_at(&s, st);
+                assert_eq!(curvature_at(&s, st).to_bits(), p.curvature_per_m.to_bits());
+                let (x, y) = position_at(&s, st);
+                assert_eq!(
+                    (x.to_bits(), y.to_bits()),
+                    (p.x_m.to_bits(), p.y_m.to_bits())
+                );
+            }
+        }
     }
 
     #[test]
