@@ -2,7 +2,7 @@
 //! and clearance between distant parts of the path.
 
 use super::samples::Samples;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// A bend counts as part of a turn where its radius is below this, m. At 40 km/h a 250 m radius
 /// needs 0.05 g of lateral acceleration: a driver hardly steers for it, so it is "straight".
@@ -217,7 +217,9 @@ pub(crate) fn first_self_intersection(s: &Samples) -> Option<(usize, usize, f64,
     let n = s.intervals();
     let cell = CELL_SPACINGS * s.spacing_m;
     let key = |v: f64| (v / cell).floor() as i64;
-    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    // FxHash: the keys are small integer pairs of our own, and the answer (the least meeting
+    // pair) does not depend on the order the cells are visited in.
+    let mut grid: FxHashMap<(i64, i64), Vec<usize>> = FxHashMap::default();
     for i in 0..n {
         let (x0, x1) = (s.x_m[i].min(s.x_m[i + 1]), s.x_m[i].max(s.x_m[i + 1]));
         let (y0, y1) = (s.y_m[i].min(s.y_m[i + 1]), s.y_m[i].max(s.y_m[i + 1]));
