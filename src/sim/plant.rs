@@ -47,6 +47,26 @@ pub fn tanh_saturating(x: f64) -> f64 {
     }
 }
 
+/// Above this argument the reversal factor is taken as fully saturated: `1 - tanh x` is
+/// `2 e^(-2x) / (1 + e^(-2x))`, below `1e-12` from `x = ln(2e12) / 2 = 14.2`, a hull speed of
+/// 7.1 m/s at [`REVERSAL_SMOOTHING`] (25.6 km/h).
+const REVERSAL_SATURATED: f64 = 14.2;
+
+/// The direction factor of rolling resistance and the shifted centre's drag, `tanh(x)` for
+/// `x = V / REVERSAL_SMOOTHING`, taken as +-1 where it is within `1e-12` of it
+/// ([`REVERSAL_SATURATED`]): a factor that close to 1 changes no force beyond the rounding of
+/// the forces it scales, and a lap at cruise no longer calls libm's `tanh` every step.
+#[inline]
+pub fn reversal_factor(x: f64) -> f64 {
+    if x > REVERSAL_SATURATED {
+        1.0
+    } else if x < -REVERSAL_SATURATED {
+        -1.0
+    } else {
+        tanh_saturating(x)
+    }
+}
+
 /// Every signal of one step (SI), for recording and audits.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepSignals {
@@ -218,7 +238,7 @@ impl<'v> Plant<'v> {
             speed_mps: speed,
             yaw_rate_radps: yaw_rate,
         });
-        let dir = tanh_saturating(speed / REVERSAL_SMOOTHING);
+        let dir = reversal_factor(speed / REVERSAL_SMOOTHING);
         let rolling = v
             .resistance
             .rolling_force_n(m, speed, ground.grade, &ground.surface)
@@ -356,5 +376,20 @@ mod tests {
             }
         }
         assert_eq!(tanh_saturating(f64::NAN).is_nan(), f64::NAN.tanh().is_nan());
+    }
+
+    #[test]
+    fn the_reversal_factor_is_tanh_within_1e_12_and_its_bits_below_the_cut() {
+        for k in 0..=60_000 {
+            let x = k as f64 * 5e-4;
+            for x in [x, -x] {
+                let f = reversal_factor(x);
+                if x.abs() <= REVERSAL_SATURATED {
+                    assert_eq!(f.to_bits(), x.tanh().to_bits(), "{x}");
+                } else {
+                    assert!((f - x.tanh()).abs() < 1e-12, "{x}");
+                }
+            }
+        }
     }
 }
