@@ -180,6 +180,7 @@ impl Pid {
     }
 
     /// One update with set-point `target` and `measurement` over `dt` seconds.
+    #[inline] // two per driver update, a few dozen instructions each
     pub fn update(&mut self, target: f64, measurement: f64, dt: f64) -> f64 {
         let e = target - measurement;
         if let Some(m) = self.last_measurement {

@@ -34,7 +34,7 @@ impl Table1 {
     /// breakpoint), and leaving there the interval `x` fell in: a caller whose argument moves
     /// little from call to call (an engine speed step by step) skips the search. The result is
     /// the bits of `eval(x)` whatever the hint.
-    #[inline]
+    #[inline(always)] // four lookups per simulation step, compiled into the AVX step
     pub fn eval_near(&self, x: f64, hint: &std::cell::Cell<usize>) -> f64 {
         let h = hint.get();
         if h + 1 < self.x.len() && self.x[h] <= x && x < self.x[h + 1] {
