@@ -72,6 +72,7 @@ impl LapSplits {
 
     /// One driver update: progress along the course (m), time (s), fuel burnt so far (kg) and
     /// the cross-track error's magnitude (m).
+    #[inline] // every driver update; past the lap boundaries only a comparison and a max
     pub fn update(&mut self, progress_m: f64, t_s: f64, fuel_kg: f64, cross_track_m: f64) {
         let now = Mark {
             progress_m,

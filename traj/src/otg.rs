@@ -81,6 +81,7 @@ impl Otg {
     /// One control cycle: re-plan if `input` changed, then advance by `dt`. Returns the status
     /// and the new state. Does not allocate. On error the stored trajectory is dropped and
     /// the next call re-plans.
+    #[inline] // once per control cycle; mostly a comparison and one step along the plan
     pub fn update(&mut self, input: &Input) -> Result<(Status, State), TrajError> {
         // The stored plan is read and updated in place (it is a few hundred bytes; moving it out
         // and back each cycle cost more than stepping along it).

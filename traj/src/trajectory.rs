@@ -242,6 +242,7 @@ impl Trajectory {
 
     /// `(position, velocity, acceleration, jerk)` at time `t` (see the type docs for `t < 0`
     /// and `t >= duration`).
+    #[inline] // sampled every control cycle
     pub fn at_time(&self, t: f64) -> (f64, f64, f64, f64) {
         if t < 0.0 {
             let s = self.start;
