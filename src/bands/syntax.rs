@@ -288,6 +288,36 @@ pub fn deserialize_without_bands<T: DeserializeOwned>(
     file: &str,
     text: &str,
 ) -> Result<Option<T>, SpecError> {
+    let Some(doc) = document_without_bands(file, text)? else {
+        return Ok(None);
+    };
+    Ok(toml_edit::de::from_document(doc).ok())
+}
+
+/// [`deserialize_without_bands`] into three types from one parse of `text` (a vehicle file read
+/// for three sets of tables): each value the one `deserialize_without_bands` gives, `Ok(None)`
+/// where that would be `Ok(None)` for any of them, the same band errors.
+pub fn deserialize_three_without_bands<
+    A: DeserializeOwned,
+    B: DeserializeOwned,
+    C: DeserializeOwned,
+>(
+    file: &str,
+    text: &str,
+) -> Result<Option<(A, B, C)>, SpecError> {
+    let Some(doc) = document_without_bands(file, text)? else {
+        return Ok(None);
+    };
+    // Each deserialisation consumes a document; copying the parsed one costs less than parsing.
+    let a = toml_edit::de::from_document(doc.clone()).ok();
+    let b = toml_edit::de::from_document(doc.clone()).ok();
+    let c = toml_edit::de::from_document(doc).ok();
+    Ok(a.zip(b).zip(c).map(|((a, b), c)| (a, b, c)))
+}
+
+/// `text` parsed, its bands checked ([`find_in`]) and removed: `Ok(None)` where the document
+/// without them is not what stripping the text gives (see [`deserialize_without_bands`]).
+fn document_without_bands(file: &str, text: &str) -> Result<Option<DocumentMut>, SpecError> {
     let Ok(doc) = ImDocument::parse(text) else {
         return Ok(None);
     };
@@ -299,7 +329,7 @@ pub fn deserialize_without_bands<T: DeserializeOwned>(
     if remove_bands(&mut root) != Some(found.len()) {
         return Ok(None);
     }
-    Ok(toml_edit::de::from_document(DocumentMut::from(root)).ok())
+    Ok(Some(DocumentMut::from(root)))
 }
 
 /// Whether only blanks (and a comment after) share the lines of `span` in `text`: blanking

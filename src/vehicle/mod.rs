@@ -53,7 +53,12 @@ pub struct TransmissionFile {
 impl TransmissionFile {
     /// Parses and builds the transmission of a vehicle file.
     pub fn load(file: &str, text: &str) -> Result<(Self, Transmission), SpecError> {
-        let f: TransmissionFile = parse_toml(file, text)?;
+        Self::build(file, parse_toml(file, text)?)
+    }
+
+    /// Checks the running gear of the already parsed `f` (from `file`) and builds its
+    /// transmission: [`TransmissionFile::load`] after the parse.
+    pub fn build(file: &str, f: TransmissionFile) -> Result<(Self, Transmission), SpecError> {
         let rc = Checker::new(file).sub("running_gear");
         rc.positive("sprocket_radius_m", f.running_gear.sprocket_radius_m)?;
         rc.non_negative(

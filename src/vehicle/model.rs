@@ -15,6 +15,7 @@ use super::parts_spec::PlantPartsSpec;
 use super::transmission::controller::RangeSchedule;
 use super::transmission::Transmission;
 use super::{TransmissionFile, BRADLEY_M2A2_NAME, BRADLEY_M2A2_TOML};
+use crate::bands::syntax::deserialize_three_without_bands;
 use crate::validate::{parse_toml, Checker, SpecError};
 
 #[derive(Debug, Clone, Deserialize)]
@@ -55,7 +56,17 @@ pub struct Vehicle {
 impl Vehicle {
     /// Parses, checks and builds every subsystem of vehicle file `file` with contents `text`.
     pub fn load(file: &str, text: &str) -> Result<Self, SpecError> {
-        let core: CoreSpec = parse_toml(file, text)?;
+        // One parse of the file for its three readers (name and hull, transmission and running
+        // gear, the plant parts). Where that one parse cannot stand for three (an error, a band
+        // stripping does not simply delete), each is parsed on its own as before, so every
+        // error is the one it was.
+        let (core, tf, parts) =
+            match deserialize_three_without_bands::<CoreSpec, TransmissionFile, PlantPartsSpec>(
+                file, text,
+            )? {
+                Some((core, tf, parts)) => (core, Some(tf), Some(parts)),
+                None => (parse_toml(file, text)?, None, None),
+            };
         let c = Checker::new(file);
         let hc = c.sub("hull");
         hc.positive("mass_kg", core.hull.mass_kg)?;
@@ -64,8 +75,14 @@ impl Vehicle {
         hc.positive("length_m", core.hull.length_m)?;
         hc.positive("width_m", core.hull.width_m)?;
         hc.positive("height_m", core.hull.height_m)?;
-        let (tf, transmission) = TransmissionFile::load(file, text)?;
-        let parts = PlantPartsSpec::from_toml(file, text)?;
+        let (tf, transmission) = match tf {
+            Some(tf) => TransmissionFile::build(file, tf)?,
+            None => TransmissionFile::load(file, text)?,
+        };
+        let parts = match parts {
+            Some(parts) => PlantPartsSpec::checked(file, parts)?,
+            None => PlantPartsSpec::from_toml(file, text)?,
+        };
         let engine = Engine::from_spec(&parts.engine, &c.sub("engine"))?;
         let steering = Steering::from_spec(&parts.steering, &c.sub("steering"))?;
         let resistance = Resistance::from_spec(&parts.resistance, &c.sub("resistance"))?;
@@ -144,6 +161,23 @@ impl Vehicle {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn one_parse_gives_the_three_parts_of_separate_parses() {
+        let (file, text) = (BRADLEY_M2A2_NAME, BRADLEY_M2A2_TOML);
+        let (core, tf, parts) =
+            deserialize_three_without_bands::<CoreSpec, TransmissionFile, PlantPartsSpec>(
+                file, text,
+            )
+            .unwrap()
+            .expect("the embedded vehicle is read from one parse");
+        let core_alone: CoreSpec = parse_toml(file, text).unwrap();
+        let tf_alone: TransmissionFile = parse_toml(file, text).unwrap();
+        let parts_alone: PlantPartsSpec = parse_toml(file, text).unwrap();
+        assert_eq!(format!("{core:?}"), format!("{core_alone:?}"));
+        assert_eq!(format!("{tf:?}"), format!("{tf_alone:?}"));
+        assert_eq!(parts, parts_alone);
+    }
 
     #[test]
     fn the_embedded_bradley_builds() {

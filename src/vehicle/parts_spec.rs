@@ -36,7 +36,12 @@ pub struct PlantPartsSpec {
 impl PlantPartsSpec {
     /// Parses and validates `text` (the contents of vehicle file `file`).
     pub fn from_toml(file: &str, text: &str) -> Result<Self, SpecError> {
-        let spec: Self = parse_toml(file, text)?;
+        Self::checked(file, parse_toml(file, text)?)
+    }
+
+    /// The already parsed `spec` (from `file`), validated: [`PlantPartsSpec::from_toml`] after
+    /// the parse.
+    pub fn checked(file: &str, spec: Self) -> Result<Self, SpecError> {
         spec.validate(&Checker::new(file))?;
         Ok(spec)
     }
