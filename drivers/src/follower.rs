@@ -89,6 +89,9 @@ pub struct PathFollower {
     /// Allowed speed at each metre of the path, built once per path (see `allowed_profile`).
     profile: Vec<f64>,
     profile_spacing_m: f64,
+    /// Length and closedness of the path the profile was built for (read once, not per update).
+    profile_length_m: f64,
+    profile_closed: bool,
 }
 
 impl PathFollower {
@@ -106,6 +109,8 @@ impl PathFollower {
             telemetry: DriverTelemetry::default(),
             profile: Vec::new(),
             profile_spacing_m: 1.0,
+            profile_length_m: 0.0,
+            profile_closed: false,
         }
     }
 
@@ -146,12 +151,14 @@ impl PathFollower {
         }
         self.profile = v;
         self.profile_spacing_m = ds;
+        self.profile_length_m = len;
+        self.profile_closed = path.is_closed();
     }
 
     /// The allowed speed at `station` (m/s), interpolated in the prebuilt profile.
-    fn allowed_speed(&self, path: &dyn crate::PathPreview, station: f64) -> f64 {
-        let len = path.length_m();
-        let s = if path.is_closed() {
+    fn allowed_speed(&self, station: f64) -> f64 {
+        let len = self.profile_length_m;
+        let s = if self.profile_closed {
             // `rem_euclid` returns a station already on the loop unchanged (skip its `fmod`)
             if (0.0..len).contains(&station) {
                 station
@@ -214,7 +221,7 @@ impl Driver for PathFollower {
         let fb = self.yaw_pid.update(yaw_cmd, obs.yaw_rate_rps, dt);
         self.yoke = (ff + fb).clamp(-1.0, 1.0);
         // Longitudinal.
-        let v_allow = self.allowed_speed(path, proj.station_m);
+        let v_allow = self.allowed_speed(proj.station_m);
         let limits = Limits::new(p.target_speed_mps * 1.5, p.accel_max_mps2, p.jerk_max_mps3)
             .with_min_acceleration(-p.decel_max_mps2)
             .with_min_velocity(0.0);

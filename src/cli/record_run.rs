@@ -110,6 +110,7 @@ impl RunRecorder {
 
     /// [`RunRecorder::step`] on `course`: the hull's elevation is looked up at the driver's
     /// station only for the steps the decimator records.
+    #[inline] // every step: for the null recorder only the count below, in the caller
     pub fn step_on(
         &mut self,
         sim: &Simulation<'_>,
@@ -117,6 +118,10 @@ impl RunRecorder {
         d: &DriverTelemetry,
         course: &Course,
     ) {
+        if self.discards {
+            self.k += 1;
+            return;
+        }
         self.step_with(sim, s, d, || {
             if d.station_m.is_finite() {
                 drivers::PathPreview::point_at(course, d.station_m).z_m
