@@ -72,13 +72,32 @@ impl LapSplits {
 
     /// One driver update: progress along the course (m), time (s), fuel burnt so far (kg) and
     /// the cross-track error's magnitude (m).
-    #[inline] // every driver update; past the lap boundaries only a comparison and a max
+    #[inline(always)] // every driver update; between boundaries only a comparison and a max
     pub fn update(&mut self, progress_m: f64, t_s: f64, fuel_kg: f64, cross_track_m: f64) {
         let now = Mark {
             progress_m,
             t_s,
             fuel_kg,
         };
+        if self.next <= self.laps && progress_m >= self.boundary_m(self.next) {
+            self.cross_boundaries(now);
+        }
+        if self.start.is_some() && self.next <= self.laps {
+            self.cross_track_max_m = self.cross_track_max_m.max(cross_track_m.abs());
+        }
+        self.prev = Some(now);
+    }
+
+    /// Closes the laps whose boundaries `now` has passed since the last update (a few times
+    /// per run, so kept out of line).
+    #[cold]
+    #[inline(never)]
+    fn cross_boundaries(&mut self, now: Mark) {
+        let Mark {
+            progress_m,
+            t_s,
+            fuel_kg,
+        } = now;
         while self.next <= self.laps && progress_m >= self.boundary_m(self.next) {
             let b = self.boundary_m(self.next);
             let at = match self.prev {
@@ -106,10 +125,6 @@ impl LapSplits {
             self.cross_track_max_m = 0.0;
             self.next += 1;
         }
-        if self.start.is_some() && self.next <= self.laps {
-            self.cross_track_max_m = self.cross_track_max_m.max(cross_track_m.abs());
-        }
-        self.prev = Some(now);
     }
 
     /// The completed laps.
