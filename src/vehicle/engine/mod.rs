@@ -287,7 +287,7 @@ impl Engine {
     }
 
     /// Scheduled engine speed `n_cmd(θ)` ([@est-command-schedule]), rad/s.
-    #[inline]
+    #[inline(always)] // compiled into the AVX step and the AVX steady solve
     pub fn scheduled_speed_radps(&self, throttle: f64) -> f64 {
         self.sched_speed.eval(Self::clamp_throttle(throttle))
     }
@@ -344,7 +344,7 @@ impl Engine {
     }
 
     /// [`Engine::indicated_full_load_nm`] with the full-load table read by `full_load`.
-    #[inline]
+    #[inline(always)] // compiled into the AVX step and the AVX steady solve
     fn indicated_full_load_by(&self, w_radps: f64, full_load: impl FnOnce(f64) -> f64) -> f64 {
         let w = Self::clamp_speed(w_radps);
         if w < self.w_stall {
@@ -352,9 +352,29 @@ impl Engine {
         } else if w <= self.w_high_idle {
             full_load(w) + self.friction_torque_nm(w)
         } else {
-            (self.ind_high_idle_nm + self.droop_slope_nm_per_radps * (w - self.w_high_idle))
-                .max(0.0)
+            self.droop_indicated_nm(w)
         }
+    }
+
+    /// [`Engine::indicated_full_load_nm`] with the full-load table read from the interval `hint`
+    /// holds: [`Engine::indicated_full_load_by`] without a closure, which the step, large as it
+    /// is, would otherwise call out of line (the same bits).
+    #[inline(always)] // compiled into the AVX step and the AVX steady solve
+    fn indicated_full_load_near(&self, w_radps: f64, hint: &std::cell::Cell<usize>) -> f64 {
+        let w = Self::clamp_speed(w_radps);
+        if w < self.w_stall {
+            0.0
+        } else if w <= self.w_high_idle {
+            self.full_load.eval_near(w, hint) + self.friction_torque_nm(w)
+        } else {
+            self.droop_indicated_nm(w)
+        }
+    }
+
+    /// The droop line's indicated torque above high idle, N·m (zero from the fuel-cut speed).
+    #[inline(always)]
+    fn droop_indicated_nm(&self, w: f64) -> f64 {
+        (self.ind_high_idle_nm + self.droop_slope_nm_per_radps * (w - self.w_high_idle)).max(0.0)
     }
 
     /// Maximum gross brake torque at `w`, N·m: the table from stall to high idle, negative past
@@ -420,7 +440,7 @@ impl Engine {
     /// [`Engine::scheduled_indicated_nm`] with the tables read from the intervals `hints` holds
     /// (and left on the ones the arguments fell in): the same bits, without the searches while
     /// the throttle moves little from step to step.
-    #[inline]
+    #[inline(always)] // compiled into the AVX step and the AVX steady solve
     pub fn scheduled_indicated_near(&self, throttle: f64, hints: &LookupHints) -> f64 {
         let w_sched = self.scheduled_speed_near(throttle, hints);
         self.scheduled_indicated_at_near(throttle, w_sched, hints)
@@ -436,7 +456,7 @@ impl Engine {
 
     /// [`Engine::scheduled_indicated_at_nm`] with the tables read from the intervals `hints`
     /// holds (and left on the ones the arguments fell in): the same bits.
-    #[inline]
+    #[inline(always)] // compiled into the AVX step and the AVX steady solve
     pub fn scheduled_indicated_at_near(
         &self,
         throttle: f64,
@@ -445,22 +465,19 @@ impl Engine {
     ) -> f64 {
         self.sched_fraction
             .eval_near(Self::clamp_throttle(throttle), &hints.sched_fraction)
-            * self.indicated_full_load_by(w_sched_radps, |w| {
-                self.full_load.eval_near(w, &hints.sched_full_load)
-            })
+            * self.indicated_full_load_near(w_sched_radps, &hints.sched_full_load)
     }
 
     /// [`Engine::torque_at`] with the full-load table read from the interval `hints` holds: the
     /// same bits, without the search while the engine speed stays in one interval.
-    #[inline]
+    #[inline(always)] // compiled into the AVX step and the AVX steady solve
     pub fn torque_near(
         &self,
         w_radps: f64,
         scheduled_indicated_nm: f64,
         hints: &LookupHints,
     ) -> EngineTorque {
-        let ind_full =
-            self.indicated_full_load_by(w_radps, |w| self.full_load.eval_near(w, &hints.full_load));
+        let ind_full = self.indicated_full_load_near(w_radps, &hints.full_load);
         self.torque_at_full_load(w_radps, ind_full, scheduled_indicated_nm)
     }
 

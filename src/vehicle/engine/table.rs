@@ -49,7 +49,7 @@ impl Table1 {
 
     /// `y` at `x` given `i = partition_point(xi <= x)` (the body of [`Table1::eval`], so a caller
     /// that already searched does not search twice).
-    #[inline]
+    #[inline(always)] // the body of every lookup in the AVX step
     fn eval_in(&self, i: usize, x: f64) -> f64 {
         let n = self.x.len();
         if i == 0 {

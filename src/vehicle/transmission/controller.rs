@@ -173,7 +173,7 @@ impl RangeSchedule {
     }
 
     /// The ratio coordinate of a slot.
-    #[inline] // compiled into the AVX step (the controller runs every step)
+    #[inline(always)] // compiled into the AVX step (the controller runs every step)
     pub fn ratio(&self, slot: RangeSlot) -> &RangeRatio {
         match slot {
             RangeSlot::Forward(i) => &self.forward[i],
@@ -188,7 +188,7 @@ impl RangeSchedule {
 
     /// The range to be in for demanded ratio `g_dem`, starting from `current`: one shift at most
     /// per call, only past the synchronous ratio by the hysteresis band.
-    #[inline] // compiled into the AVX step (the controller runs every step)
+    #[inline(always)] // compiled into the AVX step (the controller runs every step)
     pub fn select(&self, current: RangeSlot, g_dem: f64) -> RangeSlot {
         let h = self.hysteresis;
         match current {
@@ -221,7 +221,7 @@ impl RangeSchedule {
 
     /// Full-yoke differential stroke at mean stroke `e_avg` in `slot`: in the hydrostatic range
     /// it blends from the pivot value at rest to the moving value.
-    #[inline] // compiled into the AVX step (the controller runs every step)
+    #[inline(always)] // compiled into the AVX step (the controller runs every step)
     pub fn yoke_scale(&self, slot: RangeSlot, e_avg: f64) -> f64 {
         let hydrostatic = matches!(slot, RangeSlot::Forward(0) | RangeSlot::Reverse(_));
         if hydrostatic {
@@ -234,7 +234,7 @@ impl RangeSchedule {
 
     /// Splits the stroke between propulsion (`e_avg`) and steering (`d`) within `e_max`, by the
     /// priority rule in the module docs.
-    #[inline] // compiled into the AVX step (the controller runs every step)
+    #[inline(always)] // compiled into the AVX step (the controller runs every step)
     pub fn allocate(&self, slot: RangeSlot, e_avg: f64, d: f64) -> StrokeCommand {
         let rr = self.ratio(slot);
         let e_max = self.e_max;
