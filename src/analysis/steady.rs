@@ -42,7 +42,9 @@ const STROKE_TOLERANCE: f64 = 1e-9;
 /// The throttle search ends at 2^-20 of the scan interval it starts from (the width 20
 /// bisection steps would leave): 4e-8 of full throttle with the quasi tables' 1/24 scan, where
 /// the fuel rate changes by less than 1e-7 of itself. Against 2^-40, Table 1's columns move by
-/// at most 1.1e-7 % and the quasi method takes 5 % fewer instructions.
+/// at most 1.1e-7 % and the quasi method takes 5 % fewer instructions. (2^-14 moves a point's
+/// fuel rate by 2e-5 of itself, beyond what `tests/quasi_tables.rs` allows between the coarse
+/// and the fine scan.)
 const BISECTION_STEPS: i32 = 20;
 
 /// A steady operating point, or why there is none.

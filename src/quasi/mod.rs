@@ -56,8 +56,8 @@ impl<'v> QuasiModel<'v> {
         TableAxes::covering(v_max_mps + SPEED_AXIS_MARGIN_MPS, g_min, g_max, k_max, res)
     }
 
-    /// Builds the tables on `axes` and the full-throttle recovery up to `v_max_mps` (plus the
-    /// axis margin) on `surface`, on `threads` threads. [`QuasiModel::build`] with axes of the
+    /// Builds the tables on `axes` and the full-throttle recovery up to `v_max_mps` (plus one
+    /// speed node) on `surface`, on `threads` threads. [`QuasiModel::build`] with axes of the
     /// caller's choice (for example one set covering several courses, [`TableAxes::extended`]).
     pub fn from_axes(
         vehicle: &'v Vehicle,
@@ -67,11 +67,14 @@ impl<'v> QuasiModel<'v> {
         threads: usize,
     ) -> Result<Self, SimError> {
         let tables = SteadyTables::build(vehicle, surface, axes, threads);
+        // A lap reads the recovery table below its target (the mean speed of a recovering
+        // metre, and half a metre's gain above the speed it enters at): one speed node above
+        // the highest target covers every read, and the runs stop once they pass it.
         let recovery = Recovery::build(
             vehicle,
             surface,
             axes.grade,
-            v_max_mps + SPEED_AXIS_MARGIN_MPS,
+            v_max_mps + recovery::SPEED_STEP_MPS,
             threads,
         )?;
         Ok(Self {

@@ -40,7 +40,7 @@ pub const NODE_WAIT_S: f64 = 20.0;
 /// `tests/quasi_tables.rs`), at a fifth of the cost of 2 ms.
 pub const RUN_DT_S: f64 = 1e-2;
 /// Speed-node spacing of the recovery table, m/s.
-const SPEED_STEP_MPS: f64 = 0.25;
+pub const SPEED_STEP_MPS: f64 = 0.25;
 
 /// Full-throttle acceleration and fuel rate over speed x grade.
 #[derive(Debug, Clone)]

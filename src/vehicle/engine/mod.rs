@@ -340,25 +340,19 @@ impl Engine {
     /// the droop line continued to zero at the fuel-cut speed, zero below stall.
     #[inline]
     pub fn indicated_full_load_nm(&self, w_radps: f64) -> f64 {
-        self.indicated_full_load_by(w_radps, |w| self.full_load.eval(w))
-    }
-
-    /// [`Engine::indicated_full_load_nm`] with the full-load table read by `full_load`.
-    #[inline(always)] // compiled into the AVX step and the AVX steady solve
-    fn indicated_full_load_by(&self, w_radps: f64, full_load: impl FnOnce(f64) -> f64) -> f64 {
         let w = Self::clamp_speed(w_radps);
         if w < self.w_stall {
             0.0
         } else if w <= self.w_high_idle {
-            full_load(w) + self.friction_torque_nm(w)
+            self.full_load.eval(w) + self.friction_torque_nm(w)
         } else {
             self.droop_indicated_nm(w)
         }
     }
 
     /// [`Engine::indicated_full_load_nm`] with the full-load table read from the interval `hint`
-    /// holds: [`Engine::indicated_full_load_by`] without a closure, which the step, large as it
-    /// is, would otherwise call out of line (the same bits).
+    /// holds (the same bits; no closure, which the step, large as it is, would call out of
+    /// line).
     #[inline(always)] // compiled into the AVX step and the AVX steady solve
     fn indicated_full_load_near(&self, w_radps: f64, hint: &std::cell::Cell<usize>) -> f64 {
         let w = Self::clamp_speed(w_radps);
