@@ -8,7 +8,8 @@ use tracksim::course::Course;
 use tracksim::quasi::axis::Axis;
 use tracksim::quasi::recovery::RUN_DT_S;
 use tracksim::quasi::{
-    quasi_table, Limit, QuasiModel, Recovery, Start, SteadyTables, TableAxes, TableResolution,
+    quasi_table, Limit, QuasiModel, QuasiTable, Recovery, Start, SteadyTables, TableAxes,
+    TableResolution,
 };
 use tracksim::sim::run::Simulation;
 use tracksim::units::kph_to_mps;
@@ -195,6 +196,19 @@ fn interpolated_fuel_is_within_one_percent_of_exact_points_between_nodes() {
     assert!(checked >= 3, "only {checked} interior points checked");
 }
 
+/// The largest relative difference between two Table 1s' speed and fuel columns (both laps).
+fn table1_largest_change(a: &QuasiTable, b: &QuasiTable) -> f64 {
+    let mut worst: f64 = 0.0;
+    for (x, y) in a.rows.iter().zip(&b.rows) {
+        for (p, q) in [(&x.no_steer, &y.no_steer), (&x.steer, &y.steer)] {
+            worst = worst
+                .max((p.avg_speed_kph / q.avg_speed_kph - 1.0).abs())
+                .max((p.fuel_l_per_100km / q.fuel_l_per_100km - 1.0).abs());
+        }
+    }
+    worst
+}
+
 #[test]
 fn recovery_acceleration_falls_with_speed_and_grade() {
     let v = Vehicle::bradley().unwrap();
@@ -258,14 +272,7 @@ fn recovery_runs_at_the_default_step_give_the_table_of_2_ms_runs() {
     .unwrap();
     let a = quasi_table(&coarse, &course, &targets, Start::Standing).unwrap();
     let b = quasi_table(&fine, &course, &targets, Start::Standing).unwrap();
-    let mut worst: f64 = 0.0;
-    for (x, y) in a.rows.iter().zip(&b.rows) {
-        for (p, q) in [(&x.no_steer, &y.no_steer), (&x.steer, &y.steer)] {
-            worst = worst
-                .max((p.avg_speed_kph / q.avg_speed_kph - 1.0).abs())
-                .max((p.fuel_l_per_100km / q.fuel_l_per_100km - 1.0).abs());
-        }
-    }
+    let worst = table1_largest_change(&a, &b);
     assert!(worst < 2e-4, "Table 1 moved by {:.4} %", 100.0 * worst);
 }
 
@@ -299,14 +306,7 @@ fn recovery_runs_that_stop_once_no_node_is_passed_give_the_table_of_whole_runs()
     );
     let a = quasi_table(&short, &course, &targets, Start::Standing).unwrap();
     let b = quasi_table(&whole, &course, &targets, Start::Standing).unwrap();
-    let mut worst: f64 = 0.0;
-    for (x, y) in a.rows.iter().zip(&b.rows) {
-        for (p, q) in [(&x.no_steer, &y.no_steer), (&x.steer, &y.steer)] {
-            worst = worst
-                .max((p.avg_speed_kph / q.avg_speed_kph - 1.0).abs())
-                .max((p.fuel_l_per_100km / q.fuel_l_per_100km - 1.0).abs());
-        }
-    }
+    let worst = table1_largest_change(&a, &b);
     // ... but not Table 1 beyond the limit
     assert!(worst < 1e-3, "Table 1 moved by {:.4} %", 100.0 * worst);
 }

@@ -324,37 +324,19 @@ enum Solved {
     Rejected(Reject),
 }
 
-/// The solve of [`steady_point_scan`]. Where the CPU has AVX the same code runs compiled for it
-/// (see [`crate::cpu`]): the transmission's loss rows of every throttle tried then take four
-/// values per instruction. AVX without FMA rounds as SSE2 does, so both give the same bits.
-fn solve_scan(
-    v: &Vehicle,
-    speed_mps: f64,
-    grade: f64,
-    radius_m: f64,
-    surface: &Surface,
-    scan: usize,
-) -> Solved {
-    #[cfg(target_arch = "x86_64")]
-    if crate::cpu::has_avx() {
-        // SAFETY: the CPU reported AVX.
-        return unsafe { solve_scan_avx(v, speed_mps, grade, radius_m, surface, scan) };
-    }
-    solve_scan_portable(v, speed_mps, grade, radius_m, surface, scan)
-}
-
-/// [`solve_scan`] compiled for AVX; the caller checks that the CPU has it.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn solve_scan_avx(
-    v: &Vehicle,
-    speed_mps: f64,
-    grade: f64,
-    radius_m: f64,
-    surface: &Surface,
-    scan: usize,
-) -> Solved {
-    solve_scan_portable(v, speed_mps, grade, radius_m, surface, scan)
+crate::cpu::avx_dispatch! {
+    /// The solve of [`steady_point_scan`]. Where the CPU has AVX the same code runs compiled for
+    /// it (see [`crate::cpu`]): the transmission's loss rows of every throttle tried then take
+    /// four values per instruction. AVX without FMA rounds as SSE2 does, so both give the same
+    /// bits.
+    fn solve_scan / solve_scan_avx => solve_scan_portable(
+        v: &Vehicle,
+        speed_mps: f64,
+        grade: f64,
+        radius_m: f64,
+        surface: &Surface,
+        scan: usize,
+    ) -> Solved;
 }
 
 /// The solve itself, inlined into both [`solve_scan`] variants.

@@ -144,35 +144,17 @@ fn seg_index(s: &Samples, base: i64, offset: i64) -> usize {
     }
 }
 
-/// Projects `(x, y, heading)` onto the centreline. Returns the projection and the number of
-/// segments examined (the cost: bounded with a hint, the whole path without one). Where the
-/// CPU has AVX the same code runs compiled for it (see [`crate::cpu`]; the same bits).
-pub(crate) fn project(
-    s: &Samples,
-    x_m: f64,
-    y_m: f64,
-    heading_rad: f64,
-    hint_station_m: Option<f64>,
-) -> (Projection, usize) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::cpu::has_avx() {
-        // SAFETY: the CPU reported AVX.
-        return unsafe { project_avx(s, x_m, y_m, heading_rad, hint_station_m) };
-    }
-    project_portable(s, x_m, y_m, heading_rad, hint_station_m)
-}
-
-/// [`project`] compiled for AVX; the caller checks that the CPU has it.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn project_avx(
-    s: &Samples,
-    x_m: f64,
-    y_m: f64,
-    heading_rad: f64,
-    hint_station_m: Option<f64>,
-) -> (Projection, usize) {
-    project_portable(s, x_m, y_m, heading_rad, hint_station_m)
+crate::cpu::avx_dispatch! {
+    /// Projects `(x, y, heading)` onto the centreline. Returns the projection and the number of
+    /// segments examined (the cost: bounded with a hint, the whole path without one). Where the
+    /// CPU has AVX the same code runs compiled for it (see [`crate::cpu`]; the same bits).
+    pub(crate) fn project / project_avx => project_portable(
+        s: &Samples,
+        x_m: f64,
+        y_m: f64,
+        heading_rad: f64,
+        hint_station_m: Option<f64>,
+    ) -> (Projection, usize);
 }
 
 /// The projection itself, inlined into both [`project`] variants.

@@ -32,7 +32,7 @@ const TERMINAL_HOLD_S: f64 = 2.0;
 /// value (on 9.6 % the ratio controller holds a limit cycle of about +-0.04 m/s² with a 25 s
 /// period) runs to the timeout. On the embedded defaults Table 1 from runs that end here is
 /// within 0.014 % of runs to the terminal acceleration or the timeout (the 50 km/h fuel;
-/// `tests/quasi_tables.rs`), at 87 % of the cost.
+/// `tests/quasi_tables.rs`); `quasi --json` took 216.6 M instructions against 248.6 M.
 pub const NODE_WAIT_S: f64 = 20.0;
 /// Integration step of the runs, s: five times 2 ms (the same AB3 integrator).
 /// The runs hold full throttle and no steer; Table 1 built from 10 ms runs is within 0.01 % of

@@ -6,12 +6,12 @@
 //! with all accelerations zero. An entry is solved when a lap first reads it and kept for every
 //! later read: the laps read the table only at capped metres (at the target, on a grade or in a
 //! turn at its limit; recovering metres read the full-throttle table), so of the Munson tables'
-//! 2,310 entries the eight Table 1 targets read about 650, one target about 100. The values
-//! are the same bits as a table filled in advance. Curvature is tabulated rather than radius because the fuel rate
-//! is smooth in `kappa = 1/R` down to straight running (`kappa = 0`), where `R` is infinite.
-//! Points the vehicle cannot hold are NaN; the lap calculation never asks for them because its
-//! speed is capped by the speed-on-grade and speed-in-turn tables, and at a cap it falls back
-//! to an exact steady solve (see [`SteadyTables::fuel_lph`]).
+//! 2,310 entries the eight Table 1 targets read about 650, one target about 100. The values are the
+//! same bits as a table filled in advance. Curvature is tabulated rather than radius because the
+//! fuel rate is smooth in `kappa = 1/R` down to straight running (`kappa = 0`), where `R` is
+//! infinite. Points the vehicle cannot hold are NaN; the lap calculation never asks for them
+//! because its speed is capped by the speed-on-grade and speed-in-turn tables, and at a cap it
+//! falls back to an exact steady solve (see [`SteadyTables::fuel_lph`]).
 
 use rustc_hash::FxHashMap;
 use std::sync::{Mutex, OnceLock};

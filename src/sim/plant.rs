@@ -38,9 +38,15 @@ const TANH_IS_ONE: f64 = 19.1;
 /// hull at more than 9.6 m/s has saturated its [`REVERSAL_SMOOTHING`]).
 #[inline]
 pub fn tanh_saturating(x: f64) -> f64 {
-    if x > TANH_IS_ONE {
+    tanh_saturated_beyond(x, TANH_IS_ONE)
+}
+
+/// `tanh(x)`, taken as +-1 beyond `+-cut` (without the libm call there).
+#[inline]
+fn tanh_saturated_beyond(x: f64, cut: f64) -> f64 {
+    if x > cut {
         1.0
-    } else if x < -TANH_IS_ONE {
+    } else if x < -cut {
         -1.0
     } else {
         x.tanh()
@@ -58,13 +64,7 @@ const REVERSAL_SATURATED: f64 = 14.2;
 /// the forces it scales, and a lap at cruise no longer calls libm's `tanh` every step.
 #[inline]
 pub fn reversal_factor(x: f64) -> f64 {
-    if x > REVERSAL_SATURATED {
-        1.0
-    } else if x < -REVERSAL_SATURATED {
-        -1.0
-    } else {
-        tanh_saturating(x)
-    }
+    tanh_saturated_beyond(x, REVERSAL_SATURATED)
 }
 
 /// Every signal of one step (SI), for recording and audits.

@@ -340,26 +340,23 @@ impl Engine {
     /// the droop line continued to zero at the fuel-cut speed, zero below stall.
     #[inline]
     pub fn indicated_full_load_nm(&self, w_radps: f64) -> f64 {
-        let w = Self::clamp_speed(w_radps);
-        if w < self.w_stall {
-            0.0
-        } else if w <= self.w_high_idle {
-            self.full_load.eval(w) + self.friction_torque_nm(w)
-        } else {
-            self.droop_indicated_nm(w)
-        }
+        self.indicated_full_load_with(w_radps, None)
     }
 
-    /// [`Engine::indicated_full_load_nm`] with the full-load table read from the interval `hint`
-    /// holds (the same bits; no closure, which the step, large as it is, would call out of
-    /// line).
+    /// [`Engine::indicated_full_load_nm`] with the full-load table read from the interval
+    /// `hint` holds when there is one (the same bits). A constant `None` or `Some` at the call
+    /// folds the branch away; a closure instead, large as the step is, was called out of line.
     #[inline(always)] // compiled into the AVX step and the AVX steady solve
-    fn indicated_full_load_near(&self, w_radps: f64, hint: &std::cell::Cell<usize>) -> f64 {
+    fn indicated_full_load_with(&self, w_radps: f64, hint: Option<&std::cell::Cell<usize>>) -> f64 {
         let w = Self::clamp_speed(w_radps);
         if w < self.w_stall {
             0.0
         } else if w <= self.w_high_idle {
-            self.full_load.eval_near(w, hint) + self.friction_torque_nm(w)
+            let full = match hint {
+                Some(h) => self.full_load.eval_near(w, h),
+                None => self.full_load.eval(w),
+            };
+            full + self.friction_torque_nm(w)
         } else {
             self.droop_indicated_nm(w)
         }
@@ -459,7 +456,7 @@ impl Engine {
     ) -> f64 {
         self.sched_fraction
             .eval_near(Self::clamp_throttle(throttle), &hints.sched_fraction)
-            * self.indicated_full_load_near(w_sched_radps, &hints.sched_full_load)
+            * self.indicated_full_load_with(w_sched_radps, Some(&hints.sched_full_load))
     }
 
     /// [`Engine::torque_at`] with the full-load table read from the interval `hints` holds: the
@@ -471,7 +468,7 @@ impl Engine {
         scheduled_indicated_nm: f64,
         hints: &LookupHints,
     ) -> EngineTorque {
-        let ind_full = self.indicated_full_load_near(w_radps, &hints.full_load);
+        let ind_full = self.indicated_full_load_with(w_radps, Some(&hints.full_load));
         self.torque_at_full_load(w_radps, ind_full, scheduled_indicated_nm)
     }
 

@@ -193,23 +193,12 @@ pub fn shift_mismatch(t: &Transmission, w_e: f64) -> f64 {
     worst
 }
 
-/// Largest relative lossless power error and node-equilibrium residual over a sweep of ranges,
-/// strokes, steer and sprocket torques.
-pub fn power_checks(t: &Transmission, w_e: f64) -> (f64, f64) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::cpu::has_avx() {
-        // SAFETY: the CPU reported AVX.
-        return unsafe { power_checks_avx(t, w_e) };
-    }
-    power_sweep(t, w_e)
-}
-
-/// [`power_checks`] compiled for AVX (four values per instruction in the member-torque and
-/// residual loops, the same bits: see [`crate::cpu`]); the caller checks that the CPU has it.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-fn power_checks_avx(t: &Transmission, w_e: f64) -> (f64, f64) {
-    power_sweep(t, w_e)
+crate::cpu::avx_dispatch! {
+    /// Largest relative lossless power error and node-equilibrium residual over a sweep of
+    /// ranges, strokes, steer and sprocket torques. Where the CPU has AVX the sweep runs
+    /// compiled for it (four values per instruction in the member-torque and residual loops,
+    /// the same bits: see [`crate::cpu`]).
+    pub fn power_checks / power_checks_avx => power_sweep(t: &Transmission, w_e: f64) -> (f64, f64);
 }
 
 /// The sweep itself, inlined into both [`power_checks`] variants.
