@@ -4,7 +4,7 @@
 //! report and the steady solve run a copy compiled with `target_feature(enable = "avx")` where
 //! the CPU has AVX: their row-by-row loops then take four values per instruction instead of two.
 //! AVX without FMA rounds every operation as SSE2 does, so both copies give the same bits. The
-//! free functions among them are written with [`avx_dispatch`]; the step, a method that checks
+//! free functions among them are written with `avx_dispatch!`; the step, a method that checks
 //! a flag it keeps, dispatches by hand in the same way.
 
 /// Whether the CPU has AVX (always false off x86-64). The standard library caches the answer,

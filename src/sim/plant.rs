@@ -60,7 +60,7 @@ const REVERSAL_SATURATED: f64 = 14.2;
 
 /// The direction factor of rolling resistance and the shifted centre's drag, `tanh(x)` for
 /// `x = V / REVERSAL_SMOOTHING`, taken as +-1 where it is within `1e-12` of it
-/// ([`REVERSAL_SATURATED`]): a factor that close to 1 changes no force beyond the rounding of
+/// (`REVERSAL_SATURATED`): a factor that close to 1 changes no force beyond the rounding of
 /// the forces it scales, and a lap at cruise no longer calls libm's `tanh` every step.
 #[inline]
 pub fn reversal_factor(x: f64) -> f64 {
