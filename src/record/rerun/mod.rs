@@ -51,8 +51,11 @@ const VIEWER_FLUSH_TIMEOUT: Duration = Duration::from_secs(60);
 /// Tuning of the Rerun recorder.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RerunOptions {
-    /// Sample rows per block (and so per chunk of each entity). 4096 matches the viewer's own
-    /// compaction target of about 4096 rows per chunk, so chunks need no re-splitting.
+    /// Sample rows per block (and so per chunk of each entity). A file gets 16,384 (5.5 min at
+    /// 50 Hz; a chunk of the signals entity is about 9 MB): every chunk costs the encoder a
+    /// schema, a parse of it and an entry in the file's manifest whatever its size, and the
+    /// viewer splits chunks above its own target (4,096 rows) when it loads them, so larger
+    /// chunks cost nothing in the viewer but a split at load.
     pub block_rows: usize,
     /// Blocks that may wait in the channel before the simulation thread blocks.
     pub blocks_in_flight: usize,
@@ -84,7 +87,7 @@ pub enum OpenOn {
 impl Default for RerunOptions {
     fn default() -> Self {
         Self {
-            block_rows: 4096,
+            block_rows: 16384,
             blocks_in_flight: 4,
             elevation_exaggeration: 1.0,
             trail_rate_hz: 2.0,
