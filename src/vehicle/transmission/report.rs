@@ -261,7 +261,9 @@ fn power_sweep(t: &Transmission, w_e: f64) -> (f64, f64) {
 /// node i|` relative to the set's largest port torque: zero when every member is in
 /// equilibrium. `port_nodes` are the network's port nodes (`GearNetwork::port_nodes`);
 /// `node_t[i][j]` and `ports[k][j]` are node `i`'s element torques and port `k`'s torque in set
-/// `j` ([`Transmission::member_torques_sets_into`]); `ext` is scratch space, one entry per node.
+/// `j` ([`Transmission::member_torques_sets_into`]); `ext` is scratch space, one entry per node,
+/// zero on entry and left zero (only the port nodes' entries are written, and they are cleared
+/// again: clearing every node's entry each call was a fifth of the start-up's instructions).
 #[inline(always)] // compiled into the AVX sweep
 fn equilibrium_residuals<const N: usize>(
     port_nodes: &[usize; PORTS],
@@ -269,7 +271,6 @@ fn equilibrium_residuals<const N: usize>(
     ports: &[[f64; N]; PORTS],
     ext: &mut [[f64; N]],
 ) -> [f64; N] {
-    ext.fill([0.0; N]);
     for (port, &n) in ports.iter().zip(port_nodes) {
         for (x, p) in ext[n].iter_mut().zip(port) {
             *x += p;
@@ -287,6 +288,9 @@ fn equilibrium_residuals<const N: usize>(
             .fold(0.0_f64, |m, p| m.max(p[j].abs()))
             .max(1.0);
         *w /= scale;
+    }
+    for &n in port_nodes {
+        ext[n] = [0.0; N];
     }
     worst
 }
