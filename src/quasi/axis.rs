@@ -45,9 +45,10 @@ impl Axis {
         }
         let u = ((x - self.lo) / (self.hi - self.lo)).clamp(0.0, 1.0) * (self.n - 1) as f64;
         // u >= 0 (or NaN, which casts to 0 as its floor does): truncation is the floor, without
-        // libm's call
-        let i = (u as usize).min(self.n - 2);
-        (i, u - i as f64)
+        // libm's call. In 32 bits (an axis has far fewer than 2^32 nodes) both conversions are
+        // single instructions; through usize each takes a range check for values past 2^63.
+        let i = (u as u32).min(u32::try_from(self.n - 2).unwrap_or(u32::MAX));
+        (i as usize, u - f64::from(i))
     }
 
     /// Linear interpolation of `values` (one per node) at `x`, clamped to the ends.
@@ -73,19 +74,71 @@ pub fn trilinear(values: &[f64], ax: [&Axis; 3], x: [f64; 3]) -> Option<f64> {
 /// order, so the same bits.
 #[inline]
 pub fn trilinear_with(ax: [&Axis; 3], x: [f64; 3], value: impl Fn(usize) -> f64) -> Option<f64> {
+    trilinear_cached(ax, x, value, &mut CellCorners::default())
+}
+
+/// The corners of the cell a [`trilinear_cached`] read last, so that a run of reads in one cell
+/// (consecutive metres of a lap in one speed, grade and curvature cell) takes them from the
+/// table once.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CellCorners {
+    /// The cell `(i_a, i_b, i_c)` the values are of.
+    cell: Option<[usize; 3]>,
+    /// The corners in reading order, up to and including the first NaN.
+    values: [f64; 8],
+    /// A corner is NaN (the later ones were not read).
+    nan: bool,
+}
+
+/// [`trilinear_with`] through `cache`: on a new cell the corners are read in the same order and
+/// only up to the first NaN, as `trilinear_with` reads them (so a lazily solved table solves
+/// the same entries); in the cell of the last read they are not read again. The weights and the
+/// sum are the same arithmetic in the same order, so the same bits.
+#[inline]
+pub fn trilinear_cached(
+    ax: [&Axis; 3],
+    x: [f64; 3],
+    value: impl Fn(usize) -> f64,
+    cache: &mut CellCorners,
+) -> Option<f64> {
     let (ia, ta) = ax[0].locate(x[0]);
     let (ib, tb) = ax[1].locate(x[1]);
     let (ic, tc) = ax[2].locate(x[2]);
     let (nb, nc) = (ax[1].n, ax[2].n);
-    let mut sum = 0.0;
-    for (da, wa) in corner(ia, ta, ax[0].n) {
-        for (db, wb) in corner(ib, tb, nb) {
-            for (dc, wc) in corner(ic, tc, nc) {
-                let w = wa * wb * wc;
-                let v = value((da * nb + db) * nc + dc);
-                if v.is_nan() {
-                    return None;
+    let (ca, cb, cc) = (
+        corner(ia, ta, ax[0].n),
+        corner(ib, tb, nb),
+        corner(ic, tc, nc),
+    );
+    if cache.cell != Some([ia, ib, ic]) {
+        cache.cell = Some([ia, ib, ic]);
+        cache.nan = false;
+        let mut j = 0;
+        'read: for (da, _) in ca {
+            for (db, _) in cb {
+                for (dc, _) in cc {
+                    let v = value((da * nb + db) * nc + dc);
+                    cache.values[j] = v;
+                    j += 1;
+                    if v.is_nan() {
+                        cache.nan = true;
+                        break 'read;
+                    }
                 }
+            }
+        }
+    }
+    if cache.nan {
+        return None;
+    }
+    let mut sum = 0.0;
+    let mut j = 0;
+    for (_, wa) in ca {
+        for (_, wb) in cb {
+            for (_, wc) in cc {
+                let w = wa * wb * wc;
+                let v = cache.values[j];
+                j += 1;
                 if w != 0.0 {
                     sum += w * v;
                 }
@@ -128,6 +181,66 @@ mod tests {
             let got = trilinear(&v, [&ax[0], &ax[1], &ax[2]], [a, b, c]).unwrap();
             assert!((got - f(a, b, c)).abs() < 1e-12, "{got} vs {}", f(a, b, c));
         }
+    }
+
+    #[test]
+    fn the_cached_read_gives_the_same_bits_and_reads_each_cell_once() {
+        let ax = [
+            Axis::new(0.0, 10.0, 6),
+            Axis::new(-0.1, 0.1, 5),
+            Axis::new(0.0, 0.05, 4),
+        ];
+        let mut v: Vec<f64> = (0..6 * 5 * 4)
+            .map(|i| (i as f64 * 0.37).sin() + 2.0)
+            .collect();
+        v[(3 * 5 + 2) * 4 + 1] = f64::NAN;
+        let reads = std::cell::Cell::new(0usize);
+        let value = |i: usize| {
+            reads.set(reads.get() + 1);
+            v[i]
+        };
+        let ax = [&ax[0], &ax[1], &ax[2]];
+        let mut cache = CellCorners::default();
+        // Runs of points in one cell, a cell with a NaN corner, and back.
+        let points = [
+            (1.1, 0.01, 0.001),
+            (1.2, 0.011, 0.002),
+            (1.3, 0.012, 0.003),
+            (6.5, 0.01, 0.02),
+            (6.6, 0.011, 0.021),
+            (1.4, 0.013, 0.004),
+            (10.0, 0.1, 0.05),
+        ];
+        let (mut cells, mut nan_cells) = (0, 0);
+        let mut last = None;
+        for &(a, b, c) in &points {
+            let x = [a, b, c];
+            let cell = [ax[0].locate(a).0, ax[1].locate(b).0, ax[2].locate(c).0];
+            let before = reads.get();
+            let got = trilinear_cached(ax, x, value, &mut cache);
+            let want = trilinear(&v, ax, x);
+            assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{x:?}");
+            nan_cells += usize::from(want.is_none());
+            if last == Some(cell) {
+                assert_eq!(
+                    reads.get(),
+                    before,
+                    "the same cell is not read again: {x:?}"
+                );
+            } else {
+                cells += 1;
+                // Up to and including the first NaN, as a read without the cache stops.
+                let plain = std::cell::Cell::new(0usize);
+                let _ = trilinear_with(ax, x, |i| {
+                    plain.set(plain.get() + 1);
+                    v[i]
+                });
+                assert_eq!(reads.get() - before, plain.get(), "{x:?}");
+            }
+            last = Some(cell);
+        }
+        assert_eq!(cells, 4);
+        assert_eq!(nan_cells, 2, "two reads in the cell with a NaN corner");
     }
 
     #[test]

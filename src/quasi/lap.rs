@@ -21,6 +21,7 @@
 
 use serde::Serialize;
 
+use super::axis::CellCorners;
 use super::recovery::Recovery;
 use super::tables::SteadyTables;
 use crate::course::Course;
@@ -284,6 +285,7 @@ impl QuasiModel<'_> {
         });
         let (mut time, mut fuel_l, mut exact) = (0.0, 0.0, 0usize);
         let mut shares = LimitShares::default();
+        let mut cell = CellCorners::default();
         for i in 0..n - 1 {
             let ds = st[i + 1] - st[i];
             let gm = 0.5 * (g[i] + g[i + 1]);
@@ -300,7 +302,7 @@ impl QuasiModel<'_> {
                 let k = kappa(i + 1);
                 let (rate, c, from_table) = self
                     .tables
-                    .fuel_lph(self.vehicle, c, g[i + 1], k)
+                    .fuel_lph_in(self.vehicle, c, g[i + 1], k, &mut cell)
                     .ok_or_else(|| QuasiError::NoSteadyPoint {
                         course: course.name().to_string(),
                         station_m: st[i + 1],

@@ -244,12 +244,13 @@ impl OnGrade<'_> {
         let n = r.speeds.n;
         // Axis::interpolate on each row, with the speed cell located once for both rows
         let (is, ts) = r.speeds.locate(speed);
+        // `is + 1 < n` when `n > 1` (`locate`), so the pair lies in row `i`
         let row = |i: usize| {
-            let v = &table[i * n..(i + 1) * n];
             if n == 1 {
-                v[0]
+                table[i]
             } else {
-                v[is] * (1.0 - ts) + v[is + 1] * ts
+                let k = i * n + is;
+                table[k] * (1.0 - ts) + table[k + 1] * ts
             }
         };
         if r.grades.n == 1 {

@@ -18,7 +18,7 @@ use std::sync::{Mutex, OnceLock};
 
 use serde::Serialize;
 
-use super::axis::{trilinear_with, Axis};
+use super::axis::{trilinear_cached, Axis, CellCorners};
 use crate::analysis::steady::{
     steady_fuel_rate_lph_scan, steady_point_feasible, QUASI_THROTTLE_SCAN,
 };
@@ -340,12 +340,26 @@ impl SteadyTables {
         grade: f64,
         k: f64,
     ) -> Option<(f64, f64, bool)> {
+        self.fuel_lph_in(v, speed, grade, k, &mut CellCorners::default())
+    }
+
+    /// [`SteadyTables::fuel_lph`] keeping the corners of the cell it reads in `cell` for the
+    /// next call (a lap's consecutive metres mostly fall in one cell); the same values.
+    pub fn fuel_lph_in(
+        &self,
+        v: &Vehicle,
+        speed: f64,
+        grade: f64,
+        k: f64,
+        cell: &mut CellCorners,
+    ) -> Option<(f64, f64, bool)> {
         let ax = [
             &self.axes.speed_mps,
             &self.axes.grade,
             &self.axes.curvature_per_m,
         ];
-        if let Some(f) = trilinear_with(ax, [speed, grade, k.abs()], |i| self.entry(v, i)) {
+        let x = [speed, grade, k.abs()];
+        if let Some(f) = trilinear_cached(ax, x, |i| self.entry(v, i), cell) {
             return Some((f, speed, true));
         }
         let key = [speed.to_bits(), grade.to_bits(), k.abs().to_bits()];
