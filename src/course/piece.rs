@@ -70,13 +70,22 @@ pub(crate) fn advance(p: &Piece, th0: f64, a: f64, b: f64) -> (f64, f64) {
     }
     let parts = ((b - a) / QUAD_STEP_M).ceil().max(1.0) as usize;
     let h = (b - a) / parts as f64;
+    // On a straight `heading` adds zeros to `th0`, the same at every node: its cosine and sine
+    // are taken once, and the sums are the same bit for bit.
+    let straight = (p.k0 == 0.0 && p.k1 == 0.0).then(|| {
+        let th = heading(p, th0, a + 0.5 * h);
+        (th.cos(), th.sin())
+    });
     let (mut dx, mut dy) = (0.0, 0.0);
     for q in 0..parts {
         let mid = a + (q as f64 + 0.5) * h;
         for (xi, wi) in GL5 {
-            let th = heading(p, th0, mid + 0.5 * h * xi);
-            dx += 0.5 * h * wi * th.cos();
-            dy += 0.5 * h * wi * th.sin();
+            let (c, s) = straight.unwrap_or_else(|| {
+                let th = heading(p, th0, mid + 0.5 * h * xi);
+                (th.cos(), th.sin())
+            });
+            dx += 0.5 * h * wi * c;
+            dy += 0.5 * h * wi * s;
         }
     }
     (dx, dy)

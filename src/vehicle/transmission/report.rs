@@ -263,7 +263,7 @@ fn power_sweep(t: &Transmission, w_e: f64) -> (f64, f64) {
 /// `node_t[i][j]` and `ports[k][j]` are node `i`'s element torques and port `k`'s torque in set
 /// `j` ([`Transmission::member_torques_sets_into`]); `ext` is scratch space, one entry per node,
 /// zero on entry and left zero (only the port nodes' entries are written, and they are cleared
-/// again: clearing every node's entry each call was a fifth of the start-up's instructions).
+/// again: clearing every node's entry each call was a sixth of the start-up's instructions).
 #[inline(always)] // compiled into the AVX sweep
 fn equilibrium_residuals<const N: usize>(
     port_nodes: &[usize; PORTS],
