@@ -78,7 +78,10 @@ impl Samples {
 
     /// Length, m.
     pub fn length_m(&self) -> f64 {
-        self.intervals() as f64 * self.spacing_m
+        // The count converted through u32 where it fits, the same value in one instruction
+        // (from usize the conversion checks for values past 2^63).
+        let n = self.intervals();
+        u32::try_from(n).map_or(n as f64, f64::from) * self.spacing_m
     }
 
     /// On a loop, makes the last sample an exact copy of the first (the seam).
