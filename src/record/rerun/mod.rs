@@ -2,7 +2,7 @@
 //!
 //! The simulation thread only copies each sample into a preallocated block. Full blocks go over
 //! a bounded crossbeam channel to a writer thread (`writer.rs`) that converts them into columns
-//! and hands them to the SDK with `send_columns`; emptied blocks come back over a return
+//! and hands them to the SDK as whole chunks (`chunks.rs`); emptied blocks come back over a return
 //! channel, so steady-state recording allocates nothing on the simulation thread. When the
 //! writer falls behind, the bounded channel makes the simulation wait (memory stays bounded).
 //!
@@ -17,6 +17,7 @@
 
 mod block;
 mod blueprint;
+mod chunks;
 pub mod entities;
 mod geometry;
 mod plots;
