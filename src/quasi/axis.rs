@@ -1,5 +1,7 @@
 //! Uniform table axes and the multilinear interpolation of the quasi-dynamic tables.
 
+use crate::grid::{count_f64, floor_cell};
+
 /// A uniform axis `lo, lo + h, ..., hi` with `n >= 1` nodes (`n == 1` is a single value).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Axis {
@@ -43,12 +45,8 @@ impl Axis {
         if self.n == 1 || self.hi <= self.lo {
             return (0, 0.0);
         }
-        let u = ((x - self.lo) / (self.hi - self.lo)).clamp(0.0, 1.0) * (self.n - 1) as f64;
-        // u >= 0 (or NaN, which casts to 0 as its floor does): truncation is the floor, without
-        // libm's call. In 32 bits (an axis has far fewer than 2^32 nodes) both conversions are
-        // single instructions; through usize each takes a range check for values past 2^63.
-        let i = (u as u32).min(u32::try_from(self.n - 2).unwrap_or(u32::MAX));
-        (i as usize, u - f64::from(i))
+        let u = ((x - self.lo) / (self.hi - self.lo)).clamp(0.0, 1.0) * count_f64(self.n - 1);
+        floor_cell(u, self.n - 2)
     }
 
     /// Linear interpolation of `values` (one per node) at `x`, clamped to the ends.
@@ -104,27 +102,15 @@ pub fn trilinear_cached(
     let (ia, ta) = ax[0].locate(x[0]);
     let (ib, tb) = ax[1].locate(x[1]);
     let (ic, tc) = ax[2].locate(x[2]);
-    let (nb, nc) = (ax[1].n, ax[2].n);
-    let (ca, cb, cc) = (
-        corner(ia, ta, ax[0].n),
-        corner(ib, tb, nb),
-        corner(ic, tc, nc),
-    );
+    let corners = cell_corners(ax, [(ia, ta), (ib, tb), (ic, tc)]);
     if cache.cell != Some([ia, ib, ic]) {
         cache.cell = Some([ia, ib, ic]);
         cache.nan = false;
-        let mut j = 0;
-        'read: for (da, _) in ca {
-            for (db, _) in cb {
-                for (dc, _) in cc {
-                    let v = value((da * nb + db) * nc + dc);
-                    cache.values[j] = v;
-                    j += 1;
-                    if v.is_nan() {
-                        cache.nan = true;
-                        break 'read;
-                    }
-                }
+        for (slot, &(i, _)) in cache.values.iter_mut().zip(&corners) {
+            *slot = value(i);
+            if slot.is_nan() {
+                cache.nan = true;
+                break;
             }
         }
     }
@@ -132,20 +118,33 @@ pub fn trilinear_cached(
         return None;
     }
     let mut sum = 0.0;
-    let mut j = 0;
-    for (_, wa) in ca {
-        for (_, wb) in cb {
-            for (_, wc) in cc {
-                let w = wa * wb * wc;
-                let v = cache.values[j];
-                j += 1;
-                if w != 0.0 {
-                    sum += w * v;
-                }
-            }
+    for (&(_, w), &v) in corners.iter().zip(&cache.values) {
+        if w != 0.0 {
+            sum += w * v;
         }
     }
     Some(sum)
+}
+
+/// The eight corners of the cell `(i, t)` per axis: each corner's flat index (`[a][b][c]`, c
+/// fastest) and weight `wa * wb * wc`, in the reading order (c fastest).
+#[inline]
+fn cell_corners(ax: [&Axis; 3], cell: [(usize, f64); 3]) -> [(usize, f64); 8] {
+    let (nb, nc) = (ax[1].n, ax[2].n);
+    let ca = corner(cell[0].0, cell[0].1, ax[0].n);
+    let cb = corner(cell[1].0, cell[1].1, nb);
+    let cc = corner(cell[2].0, cell[2].1, nc);
+    let mut out = [(0, 0.0); 8];
+    let mut j = 0;
+    for (da, wa) in ca {
+        for (db, wb) in cb {
+            for (dc, wc) in cc {
+                out[j] = ((da * nb + db) * nc + dc, wa * wb * wc);
+                j += 1;
+            }
+        }
+    }
+    out
 }
 
 /// The two nodes of a cell and their weights (one node on a single-node axis, weight 1 and 0).
