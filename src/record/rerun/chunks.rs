@@ -73,22 +73,12 @@ pub(super) fn vector_column<C: Component, const N: usize>(
     vectors: impl ExactSizeIterator<Item = [f32; N]>,
     descriptor: ComponentDescriptor,
 ) -> Result<SerializedComponentColumn, RecordError> {
-    let DataType::FixedSizeList(item, size) = C::arrow_datatype() else {
-        return Err(rr_err(format!("{} is not a fixed-size list", C::name())));
-    };
-    if usize::try_from(size).ok() != Some(N) {
-        return Err(rr_err(format!("{} has {size} values, not {N}", C::name())));
-    }
-    let rows = vectors.len();
-    let mut values = Vec::with_capacity(rows * N);
+    let mut values = Vec::with_capacity(vectors.len() * N);
     for v in vectors {
         values.extend_from_slice(&v);
     }
-    let inner = FixedSizeListArray::new(item, size, Arc::new(Float32Array::from(values)), None);
-    let field = Field::new_list_field(inner.data_type().clone(), true);
-    let offsets = OffsetBuffer::from_lengths(std::iter::repeat_n(1, rows));
-    let list = ListArray::new(Arc::new(field), offsets, Arc::new(inner), None);
-    Ok(SerializedComponentColumn::new(list, descriptor))
+    let vectors = vector_array::<N>(C::arrow_datatype(), C::name().as_str(), values)?;
+    Ok(unit_batches(vectors, descriptor))
 }
 
 /// A column of one line strip per row typed as component `C` (a list of fixed-size `f32`
@@ -103,26 +93,50 @@ pub(super) fn strip_column<C: Component, const N: usize>(
     let DataType::List(point_field) = C::arrow_datatype() else {
         return Err(rr_err(format!("{} is not a list", C::name())));
     };
-    let DataType::FixedSizeList(item, size) = point_field.data_type().clone() else {
-        return Err(rr_err(format!("{} is not a list of vectors", C::name())));
-    };
-    if usize::try_from(size).ok() != Some(N) {
-        return Err(rr_err(format!(
-            "{} has {size} values per point, not {N}",
-            C::name()
-        )));
-    }
     let mut values = Vec::with_capacity(strips.iter().map(Vec::len).sum::<usize>() * N);
     for p in strips.iter().flatten() {
         values.extend_from_slice(&point(*p));
     }
-    let points = FixedSizeListArray::new(item, size, Arc::new(Float32Array::from(values)), None);
+    let points = vector_array::<N>(point_field.data_type().clone(), C::name().as_str(), values)?;
     let strip_offsets = OffsetBuffer::from_lengths(strips.iter().map(Vec::len));
-    let strip_list = ListArray::new(point_field, strip_offsets, Arc::new(points), None);
-    let field = Field::new_list_field(strip_list.data_type().clone(), true);
-    let offsets = OffsetBuffer::from_lengths(std::iter::repeat_n(1, strips.len()));
-    let list = ListArray::new(Arc::new(field), offsets, Arc::new(strip_list), None);
-    Ok(SerializedComponentColumn::new(list, descriptor))
+    let strips = ListArray::new(point_field, strip_offsets, Arc::new(points), None);
+    Ok(unit_batches(strips, descriptor))
+}
+
+/// `values`, `N` at a time, as an array of `datatype`, which must be a fixed-size list of `N`
+/// (the vector type of component `name`).
+fn vector_array<const N: usize>(
+    datatype: DataType,
+    name: &str,
+    values: Vec<f32>,
+) -> Result<FixedSizeListArray, RecordError> {
+    let DataType::FixedSizeList(item, size) = datatype else {
+        return Err(rr_err(format!("{name} is not a list of vectors")));
+    };
+    if usize::try_from(size).ok() != Some(N) {
+        return Err(rr_err(format!(
+            "{name} has {size} values per vector, not {N}"
+        )));
+    }
+    Ok(FixedSizeListArray::new(
+        item,
+        size,
+        Arc::new(Float32Array::from(values)),
+        None,
+    ))
+}
+
+/// One element of `elements` per row, each row a batch of one instance: the column the
+/// archetype builders' `columns_of_unit_batches` make.
+fn unit_batches(
+    elements: impl Array + 'static,
+    descriptor: ComponentDescriptor,
+) -> SerializedComponentColumn {
+    let rows = elements.len();
+    let field = Field::new_list_field(elements.data_type().clone(), true);
+    let offsets = OffsetBuffer::from_lengths(std::iter::repeat_n(1, rows));
+    let list = ListArray::new(Arc::new(field), offsets, Arc::new(elements), None);
+    SerializedComponentColumn::new(list, descriptor)
 }
 
 /// Sends columns whose rows are already in time order as one chunk, numbered in that order.
@@ -173,8 +187,8 @@ mod tests {
     use super::*;
     use re_sdk::log::LogMsg;
     use re_sdk::RecordingStreamBuilder;
-    use re_sdk_types::archetypes::{LineStrips2D, LineStrips3D};
-    use re_sdk_types::components::{LineStrip2D, LineStrip3D};
+    use re_sdk_types::archetypes::{LineStrips2D, LineStrips3D, Points3D};
+    use re_sdk_types::components::{LineStrip2D, LineStrip3D, Position3D};
 
     #[test]
     fn gather_picks_the_signals_of_a_plot_row_by_row() {
@@ -227,6 +241,24 @@ mod tests {
             .columns_of_unit_batches()
             .unwrap()
             .collect();
+        assert_eq!(ours.list_array, sdk[0].list_array);
+    }
+
+    #[test]
+    fn vector_columns_are_the_columns_the_sdk_builder_makes() {
+        let points = [[1.0, 2.0, 3.0], [4.0, 5.0, 6.5]];
+        let ours = vector_column::<Position3D, 3>(
+            points.iter().copied(),
+            Points3D::descriptor_positions(),
+        )
+        .unwrap();
+        let sdk: Vec<_> = Points3D::update_fields()
+            .with_positions(points)
+            .columns_of_unit_batches()
+            .unwrap()
+            .collect();
+        assert_eq!(sdk.len(), 1);
+        assert_eq!(ours.descriptor, sdk[0].descriptor);
         assert_eq!(ours.list_array, sdk[0].list_array);
     }
 
