@@ -45,6 +45,7 @@ pub mod cpu;
 pub mod drive;
 pub mod ensemble;
 pub mod files;
+pub mod grid;
 pub mod inputs;
 #[cfg(feature = "rerun")]
 pub mod jobs;

@@ -7,6 +7,7 @@
 //! agree exactly (the foot of a projection is `point_at(station)`).
 
 use super::samples::Samples;
+use crate::grid::floor_cell;
 use drivers::path::{wrap_angle, PathPoint, Projection};
 
 /// Half-width of the local projection search around the hint, in segments. A vehicle moves less
@@ -84,11 +85,9 @@ fn locate(s: &Samples, station_m: f64) -> (usize, f64) {
     } else {
         station_m.clamp(0.0, len)
     };
-    let f = st / s.spacing_m;
-    // `st >= 0`, so truncation is the floor (without libm's `floor` call); in 32 bits (a course
-    // has far fewer than 2^32 samples) both conversions are single instructions
-    let j = (f as u32).min(u32::try_from(n - 1).unwrap_or(u32::MAX));
-    (j as usize, (f - f64::from(j)).clamp(0.0, 1.0))
+    // `st >= 0`
+    let (j, t) = floor_cell(st / s.spacing_m, n - 1);
+    (j, t.clamp(0.0, 1.0))
 }
 
 /// `v` interpolated at fraction `t` of segment `j` (samples `j`, `j + 1`).

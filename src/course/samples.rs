@@ -1,5 +1,6 @@
 //! The centreline sampled at uniform arc-length spacing, as a struct of arrays.
 
+use crate::grid::count_f64;
 use drivers::path::wrap_angle;
 use std::f64::consts::PI;
 
@@ -78,10 +79,7 @@ impl Samples {
 
     /// Length, m.
     pub fn length_m(&self) -> f64 {
-        // The count converted through u32 where it fits, the same value in one instruction
-        // (from usize the conversion checks for values past 2^63).
-        let n = self.intervals();
-        u32::try_from(n).map_or(n as f64, f64::from) * self.spacing_m
+        count_f64(self.intervals()) * self.spacing_m
     }
 
     /// On a loop, makes the last sample an exact copy of the first (the seam).
