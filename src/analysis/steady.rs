@@ -278,7 +278,7 @@ fn invalid_input(speed_mps: f64, grade: f64, radius_m: f64) -> Option<&'static s
 
 /// [`steady_point`] with a throttle scan of `scan` intervals (at least 1) before the search for
 /// the lowest throttle that holds the point (a safeguarded regula falsi, [`Bracket`], down to
-/// 2^-40 of the scan interval).
+/// 2^-20 of the scan interval, `BISECTION_STEPS`).
 pub fn steady_point_scan(
     v: &Vehicle,
     speed_mps: f64,
